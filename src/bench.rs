@@ -1,0 +1,67 @@
+//! The common benchmark (engine issue): a lattice of 10,108 spheres collapsing in a box once
+//! one wall is removed. The same case was timed with LAMMPS, LIGGGHTS and ESyS-Particle on
+//! this kind of machine; the scenario is `scenarios/bench.toml`.
+
+use crate::error::Error;
+use crate::run::prepare;
+use crate::scenario::Scenario;
+use serde::Serialize;
+use std::time::Instant;
+
+/// The embedded benchmark scenario.
+pub const BENCH_SCENARIO: &str = include_str!("../scenarios/bench.toml");
+/// Name of the embedded benchmark scenario in messages.
+pub const BENCH_SCENARIO_NAME: &str = "<embedded scenarios/bench.toml>";
+
+/// What one benchmark run measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchResult {
+    /// Bodies times timed steps per wall-clock second.
+    pub particle_steps_per_second: f64,
+    /// Threads used by the step.
+    pub threads: usize,
+    /// Touching contacts at the end of the timed steps.
+    pub contacts: usize,
+    /// Number of bodies.
+    pub bodies: usize,
+    /// Timed steps.
+    pub steps: u64,
+    /// Untimed steps before (settling).
+    pub settle_steps: u64,
+    /// Wall-clock time of the timed steps, s.
+    pub wall_time_s: f64,
+    /// Candidate-list rebuilds during the timed steps.
+    pub rebuilds: u64,
+}
+
+/// Settles `scenario` until its last wall removal (untimed), then times `steps` steps.
+pub fn run(scenario: &Scenario, steps: u64) -> Result<BenchResult, Error> {
+    let (mut sim, _) = prepare(scenario)?;
+    let settle = scenario
+        .walls
+        .iter()
+        .filter_map(|w| w.remove_at())
+        .fold(0.0, f64::max);
+    let settle_steps = (settle / scenario.simulation.dt).round() as u64;
+    for _ in 0..settle_steps {
+        sim.advance()?;
+    }
+    sim.evaluate();
+    let rebuilds = sim.rebuilds();
+    let start = Instant::now();
+    for _ in 0..steps {
+        sim.advance()?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let contacts = sim.evaluate().contacts;
+    Ok(BenchResult {
+        particle_steps_per_second: sim.bodies.len() as f64 * steps as f64 / wall,
+        threads: 1,
+        contacts,
+        bodies: sim.bodies.len(),
+        steps,
+        settle_steps,
+        wall_time_s: wall,
+        rebuilds: sim.rebuilds() - rebuilds,
+    })
+}

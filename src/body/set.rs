@@ -1,0 +1,120 @@
+//! Rigid-body state of every body, as flat arrays (structure of arrays).
+
+use crate::math::{Quat, Vec3};
+
+/// State of all bodies. Orientations map the body's principal frame to the world, so the
+/// inertia tensor is diagonal in the body frame.
+#[derive(Debug, Clone, Default)]
+pub struct BodySet {
+    /// Centre of mass, m.
+    pub position: Vec<Vec3>,
+    /// Velocity of the centre of mass, m/s.
+    pub velocity: Vec<Vec3>,
+    /// Principal frame to world.
+    pub orientation: Vec<Quat>,
+    /// Angular momentum about the centre of mass, world frame, kg m^2/s.
+    pub angular_momentum: Vec<Vec3>,
+    /// Angular velocity, world frame, rad/s (derived from the angular momentum).
+    pub angular_velocity: Vec<Vec3>,
+    /// Mass, kg.
+    pub mass: Vec<f64>,
+    /// Principal moments of inertia, kg m^2.
+    pub inertia: Vec<Vec3>,
+    /// Force accumulated this step, N.
+    pub force: Vec<Vec3>,
+    /// Torque about the centre of mass accumulated this step, N m.
+    pub torque: Vec<Vec3>,
+}
+
+impl BodySet {
+    /// An empty set with room for `n` bodies.
+    pub fn with_capacity(n: usize) -> Self {
+        Self {
+            position: Vec::with_capacity(n),
+            velocity: Vec::with_capacity(n),
+            orientation: Vec::with_capacity(n),
+            angular_momentum: Vec::with_capacity(n),
+            angular_velocity: Vec::with_capacity(n),
+            mass: Vec::with_capacity(n),
+            inertia: Vec::with_capacity(n),
+            force: Vec::with_capacity(n),
+            torque: Vec::with_capacity(n),
+        }
+    }
+
+    /// Number of bodies.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// True when there is no body.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Adds a body; `angular_velocity` is in the world frame.
+    pub fn push(
+        &mut self,
+        position: Vec3,
+        velocity: Vec3,
+        orientation: Quat,
+        angular_velocity: Vec3,
+        mass: f64,
+        inertia: Vec3,
+    ) {
+        let body_omega = orientation.inverse() * angular_velocity;
+        let momentum = orientation * body_omega.component_mul(&inertia);
+        self.position.push(position);
+        self.velocity.push(velocity);
+        self.orientation.push(orientation);
+        self.angular_momentum.push(momentum);
+        self.angular_velocity.push(angular_velocity);
+        self.mass.push(mass);
+        self.inertia.push(inertia);
+        self.force.push(Vec3::zeros());
+        self.torque.push(Vec3::zeros());
+    }
+
+    /// Angular velocity of body `i` from its angular momentum: omega = R I^-1 R^T L.
+    pub fn omega_from_momentum(&self, i: usize) -> Vec3 {
+        let q = &self.orientation[i];
+        let body = q.inverse() * self.angular_momentum[i];
+        q * body.component_div(&self.inertia[i])
+    }
+
+    /// Kinetic energy, J (paper Eq. 9, with the full inertia tensor: 0.5 m v^2 +
+    /// 0.5 omega . I omega), at the instant of the positions. Symplectic Euler's velocities
+    /// lie half a step behind its positions (it is leapfrog), so the velocity used is
+    /// v + (F / m + g) dt / 2 and the angular momentum L + M dt / 2, with the force F and
+    /// torque M of this step and `gravity` g in m/s^2.
+    pub fn kinetic_energy(&self, gravity: &Vec3, dt: f64) -> f64 {
+        let half = 0.5 * dt;
+        (0..self.len())
+            .map(|i| {
+                let v = self.velocity[i] + (self.force[i] / self.mass[i] + gravity) * half;
+                let l = self.angular_momentum[i] + self.torque[i] * half;
+                let body = self.orientation[i].inverse() * l;
+                0.5 * self.mass[i] * v.norm_squared()
+                    + 0.5 * body.component_div(&self.inertia[i]).dot(&body)
+            })
+            .sum()
+    }
+
+    /// Potential energy, J (paper Eq. 8): sum of m g h with h the height of the centre of mass
+    /// above `datum`, measured against `gravity`.
+    pub fn potential_energy(&self, gravity: &Vec3, datum: f64) -> f64 {
+        let g = gravity.norm();
+        if g == 0.0 {
+            return 0.0;
+        }
+        let up = -gravity / g;
+        (0..self.len())
+            .map(|i| self.mass[i] * g * (up.dot(&self.position[i]) - datum))
+            .sum()
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.mass.iter().sum()
+    }
+}

@@ -1,0 +1,54 @@
+//! Constituent spheres: what contacts are made of.
+
+use super::{BodyIndex, BodySet};
+use crate::material::MaterialId;
+use crate::math::Vec3;
+
+/// Every sphere of every body, as flat arrays. A body's spheres are contiguous.
+#[derive(Debug, Clone, Default)]
+pub struct SphereSet {
+    /// The body each sphere belongs to.
+    pub body: Vec<BodyIndex>,
+    /// Centre relative to the body's centre of mass, body principal frame, m.
+    pub offset: Vec<Vec3>,
+    /// Radius, m.
+    pub radius: Vec<f64>,
+    /// Material.
+    pub material: Vec<MaterialId>,
+    /// Centre in the world frame, m (kept up to date by [`SphereSet::update_positions`]).
+    pub position: Vec<Vec3>,
+}
+
+impl SphereSet {
+    /// Number of spheres.
+    pub fn len(&self) -> usize {
+        self.body.len()
+    }
+
+    /// True when there is no sphere.
+    pub fn is_empty(&self) -> bool {
+        self.body.is_empty()
+    }
+
+    /// Adds a sphere of `body` at `offset` (body principal frame).
+    pub fn push(&mut self, body: BodyIndex, offset: Vec3, radius: f64, material: MaterialId) {
+        self.body.push(body);
+        self.offset.push(offset);
+        self.radius.push(radius);
+        self.material.push(material);
+        self.position.push(Vec3::zeros());
+    }
+
+    /// Places every sphere from its body's pose.
+    pub fn update_positions(&mut self, bodies: &BodySet) {
+        for (k, p) in self.position.iter_mut().enumerate() {
+            let b = self.body[k] as usize;
+            let offset = &self.offset[k];
+            *p = if *offset == Vec3::zeros() {
+                bodies.position[b]
+            } else {
+                bodies.position[b] + bodies.orientation[b] * offset
+            };
+        }
+    }
+}

@@ -1,0 +1,128 @@
+//! The paper's contact law (REFERENCE.md section 1), made of three parts, each in its own
+//! module with its pair-coefficient mixing and the history it keeps:
+//!
+//! - [`normal`]: linear spring K_n = pi E Rbar / 2 (paper Eq. 6); no history.
+//! - [`damping`]: normal dashpot -2 beta sqrt(0.5 (m_A + m_B) K_n) v_n (paper Eq. 6); no
+//!   history.
+//! - [`tangential`]: incremental spring K_s = K_n / (2 (1 + nu)) (paper Eq. 7) with the Coulomb
+//!   limit mu |F_n elastic|; keeps the tangential force of each contact, reset on separation.
+//!
+//! [`evaluate`] composes them for one contact and reports the energy terms of paper
+//! Eq. 10-12.
+
+pub mod damping;
+pub mod normal;
+pub mod tangential;
+
+use super::kernel::ContactGeometry;
+use crate::math::Vec3;
+
+/// Coefficients of one contact pair, mixed once when the pair becomes a candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PairParams {
+    /// Normal stiffness K_n, N/m.
+    pub kn: f64,
+    /// Tangential stiffness K_s, N/m.
+    pub ks: f64,
+    /// Damping coefficient 2 beta sqrt(0.5 (m_A + m_B) K_n), N s/m.
+    pub damping: f64,
+    /// Friction coefficient mu.
+    pub friction: f64,
+}
+
+/// One side of a contact: what the law needs to know of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Side {
+    /// Radius of the sphere, m (of the fixed sphere for a bed sphere; unused for flat walls).
+    pub radius: f64,
+    /// Mass of the body the sphere belongs to, kg.
+    pub mass: f64,
+    /// Young's modulus, Pa.
+    pub youngs_modulus: f64,
+    /// Poisson's ratio.
+    pub poisson_ratio: f64,
+}
+
+/// The partner of a contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Partner {
+    /// Another moving sphere.
+    Sphere(Side),
+    /// A fixed sphere of radius (m).
+    FixedSphere(f64),
+    /// A flat wall (plane or box face).
+    Flat,
+}
+
+impl PairParams {
+    /// Mixes the coefficients of sphere `a` against `partner` with pair friction `mu` and
+    /// damping coefficient `beta`. Walls take the particle's E and nu and behave as the
+    /// particle's mirror image (REFERENCE.md section 1, wall stiffness).
+    pub fn mix(a: &Side, partner: &Partner, friction: f64, beta: f64) -> Self {
+        let (rbar, youngs, poisson, mass_b) = match partner {
+            Partner::Sphere(b) => (
+                normal::mean_radius(a.radius, b.radius),
+                normal::mixed_modulus(a.youngs_modulus, b.youngs_modulus),
+                tangential::mixed_poisson_ratio(a.poisson_ratio, b.poisson_ratio),
+                b.mass,
+            ),
+            Partner::FixedSphere(r) => (
+                normal::mean_radius(a.radius, *r),
+                a.youngs_modulus,
+                a.poisson_ratio,
+                damping::wall_partner_mass(a.mass),
+            ),
+            Partner::Flat => (
+                normal::flat_face_radius(a.radius),
+                a.youngs_modulus,
+                a.poisson_ratio,
+                damping::wall_partner_mass(a.mass),
+            ),
+        };
+        let kn = normal::stiffness(youngs, rbar);
+        Self {
+            kn,
+            ks: tangential::stiffness(kn, poisson),
+            damping: damping::coefficient(beta, a.mass, mass_b, kn),
+            friction,
+        }
+    }
+}
+
+/// Force on sphere `A` of one contact and the energy terms of this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactForce {
+    /// Total force on `A`, N (the partner receives the opposite).
+    pub force: Vec3,
+    /// Elastic energy stored in the contact, J (paper Eq. 10).
+    pub elastic_energy: f64,
+    /// Energy taken by the dashpot this step, J (paper Eq. 11).
+    pub damping_loss: f64,
+    /// Energy taken by sliding this step, J (paper Eq. 12).
+    pub friction_loss: f64,
+}
+
+/// Evaluates the law for a contact of geometry `g`, relative velocity `v_rel` of `A`'s
+/// material point at the contact with respect to the partner's (m/s), time step `dt` (s),
+/// and the contact's tangential history.
+#[inline]
+pub fn evaluate(
+    p: &PairParams,
+    g: &ContactGeometry,
+    v_rel: &Vec3,
+    dt: f64,
+    history: &mut tangential::History,
+) -> ContactForce {
+    let vn = v_rel.dot(&g.normal);
+    let elastic = normal::force(p.kn, g.overlap);
+    let dashpot = damping::force(p.damping, vn);
+    let ds = (v_rel - g.normal * vn) * dt;
+    let friction_loss =
+        tangential::update(history, &g.normal, &ds, p.ks, p.friction * elastic.abs());
+    ContactForce {
+        force: g.normal * (elastic + dashpot) + history.force,
+        elastic_energy: normal::energy(p.kn, g.overlap) + tangential::energy(history, p.ks),
+        damping_loss: damping::dissipation(p.damping, vn, dt),
+        friction_loss,
+    }
+}

@@ -1,0 +1,69 @@
+//! Tangential part: an incremental spring with a Coulomb limit (paper Eq. 7; ESyS-Particle's
+//! frictional interaction). Keeps the tangential force of each contact as history.
+
+use crate::math::Vec3;
+
+/// The history one contact keeps: the tangential force on sphere `A`, N. Zero for a new
+/// contact; reset to zero on separation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct History {
+    /// Tangential force on `A`, N.
+    pub force: Vec3,
+}
+
+/// Shear stiffness K_s = K_n / (2 (1 + nu)) = pi E Rbar / (4 (1 + nu)), N/m (paper Eq. 7).
+#[inline]
+pub fn stiffness(kn: f64, poisson_ratio: f64) -> f64 {
+    kn / (2.0 * (1.0 + poisson_ratio))
+}
+
+/// Poisson's ratio of a pair of materials: the mean of the two.
+#[inline]
+pub fn mixed_poisson_ratio(nu1: f64, nu2: f64) -> f64 {
+    0.5 * (nu1 + nu2)
+}
+
+/// Advances the tangential force of one contact by one step and returns the energy lost to
+/// sliding, J.
+///
+/// The stored force is first turned into the current tangent plane, keeping its magnitude
+/// (so rotation of the contact neither makes nor destroys spring energy). Then
+/// F_t += -K_s ds (paper Eq. 7), ds the tangential displacement of `A` relative to the
+/// partner at the contact point this step, m. If |F_t| exceeds `limit` = mu |F_n elastic|
+/// (N), the contact slides and F_t is scaled back to the limit.
+///
+/// Loss on a sliding step (paper Eq. 12, ESyS's F_t . dU_t on sliding steps): the work of the
+/// tangential force over ds, with the force taken as the mean of its values before and after
+/// the step (the trapezoid rule that makes a sticking step exchange exactly the spring's
+/// energy change), minus that change of the spring energy F_t^2 / (2 K_s). With T the trial
+/// force and L the limit this is (|T| - L)(T/|T| . F_old + L) / (2 K_s): in steady sliding
+/// -F_t . ds, and it books the spring energy given up when the limit falls under a loaded
+/// spring. A sticking step loses nothing: the work goes into the spring.
+#[inline]
+pub fn update(history: &mut History, normal: &Vec3, ds: &Vec3, ks: f64, limit: f64) -> f64 {
+    let old = history.force;
+    let old2 = old.norm_squared();
+    let mut turned = old - normal * normal.dot(&old);
+    if old2 > 0.0 {
+        let in_plane2 = turned.norm_squared();
+        if in_plane2 > 0.0 {
+            turned *= (old2 / in_plane2).sqrt();
+        }
+    }
+    let trial = turned - ds * ks;
+    let trial2 = trial.norm_squared();
+    if trial2 <= limit * limit {
+        history.force = trial;
+        return 0.0;
+    }
+    let trial_norm = trial2.sqrt();
+    let direction = trial / trial_norm;
+    history.force = direction * limit;
+    (trial_norm - limit) * (direction.dot(&turned) + limit) / (2.0 * ks)
+}
+
+/// Elastic energy of the tangential spring F_t^2 / (2 K_s), J (paper Eq. 10).
+#[inline]
+pub fn energy(history: &History, ks: f64) -> f64 {
+    history.force.norm_squared() / (2.0 * ks)
+}

@@ -1,0 +1,56 @@
+//! Candidate contact pairs with their coefficients and history, kept beside each other in
+//! flat arrays. The list is rebuilt by the broad phase; history carries over to the pairs that
+//! stay candidates.
+
+use super::law::{tangential::History, PairParams};
+use crate::body::SphereIndex;
+
+/// Candidate pairs of a sphere (first) with a partner (second: another sphere of higher index,
+/// or a wall), sorted, with per-pair coefficients and tangential history.
+#[derive(Debug, Clone, Default)]
+pub struct ContactList {
+    /// (sphere, partner) pairs, sorted.
+    pub pairs: Vec<(SphereIndex, u32)>,
+    /// Mixed coefficients of each pair.
+    pub params: Vec<PairParams>,
+    /// Tangential history of each pair.
+    pub history: Vec<History>,
+}
+
+impl ContactList {
+    /// Number of candidate pairs.
+    pub fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// True when there is no candidate pair.
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+
+    /// Replaces the candidates by `pairs` (any order), mixing coefficients with `params` and
+    /// keeping the history of every pair that was already a candidate.
+    pub fn replace(
+        &mut self,
+        mut pairs: Vec<(SphereIndex, u32)>,
+        params: impl Fn(SphereIndex, u32) -> PairParams,
+    ) {
+        pairs.sort_unstable();
+        let mut history = Vec::with_capacity(pairs.len());
+        let mut old = 0;
+        for pair in &pairs {
+            while old < self.pairs.len() && self.pairs[old] < *pair {
+                old += 1;
+            }
+            let kept = old < self.pairs.len() && self.pairs[old] == *pair;
+            history.push(if kept {
+                self.history[old]
+            } else {
+                History::default()
+            });
+        }
+        self.params = pairs.iter().map(|&(a, b)| params(a, b)).collect();
+        self.history = history;
+        self.pairs = pairs;
+    }
+}

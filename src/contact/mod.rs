@@ -1,0 +1,9 @@
+//! Contacts: the geometric kernels that find them ([`kernel`]), the paper's contact law that
+//! turns them into forces ([`law`]), and the lists of candidate pairs with their history
+//! ([`ContactList`]).
+
+pub mod kernel;
+pub mod law;
+mod list;
+
+pub use list::ContactList;

@@ -1,0 +1,7 @@
+//! Time integration of the bodies.
+
+mod integrator;
+mod rotation;
+
+pub use integrator::integrate;
+pub use rotation::free_rotation;

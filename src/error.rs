@@ -1,0 +1,54 @@
+//! Errors of a run.
+
+use crate::scenario::ScenarioError;
+use std::path::PathBuf;
+
+/// Why a command failed.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The scenario is invalid (exit code 2).
+    #[error("{0}")]
+    Scenario(#[from] ScenarioError),
+    /// The time step is too large for the stiffest contact (exit code 2).
+    #[error("{0}")]
+    TimeStep(String),
+    /// A file could not be written or read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The run went unstable.
+    #[error("unstable at step {step}: body {body}: {what}")]
+    Unstable {
+        /// Step at which it was found.
+        step: u64,
+        /// Body at fault.
+        body: usize,
+        /// What went wrong.
+        what: String,
+    },
+    /// A command-line argument is invalid (exit code 2).
+    #[error("{0}")]
+    Usage(String),
+}
+
+impl Error {
+    /// The process exit code for this error: 2 for bad input, 1 for a failed run.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Scenario(_) | Error::TimeStep(_) | Error::Usage(_) => 2,
+            Error::Io { .. } | Error::Unstable { .. } => 1,
+        }
+    }
+
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! slitflow: a discrete element method (DEM) simulator for dry granular flows against slit
+//! dams, reproducing Gong et al. (2021), "Discrete element analysis of dry granular flow impact
+//! on slit dams", Landslides 18:1143-1152.
+//!
+//! One step runs the stages in the order written once in [`simulation::step`]: detect,
+//! forces, integrate, measure. The contact law lives in [`contact::law`], its geometric kernels
+//! in [`contact::kernel`], the candidate-pair search in [`detection`], the integrator in
+//! [`dynamics`], the energy budget in [`energy`]. SI units throughout.
+
+pub mod assembly;
+pub mod bench;
+pub mod body;
+pub mod cli;
+pub mod contact;
+pub mod detection;
+pub mod dynamics;
+pub mod energy;
+pub mod error;
+pub mod geometry;
+pub mod math;
+pub mod material;
+pub mod output;
+pub mod rapier_model;
+pub mod run;
+pub mod scenario;
+pub mod simulation;
+pub mod timestep;

@@ -1,0 +1,46 @@
+//! Provenance carried by every output file.
+
+use crate::scenario::Scenario;
+use serde::Serialize;
+
+/// Where an output came from: code version, source revision, the scenario in full (every
+/// default filled in) and the seed.
+#[derive(Debug, Clone, Serialize)]
+pub struct Provenance {
+    /// slitflow version.
+    pub slitflow_version: String,
+    /// Git revision of the source the binary was built from (`-dirty` with local changes).
+    pub git_revision: String,
+    /// The scenario file, or the name of the embedded scenario.
+    pub scenario_source: String,
+    /// Random seed of the run.
+    pub seed: u64,
+    /// The scenario as run, every default filled in.
+    pub scenario: Scenario,
+}
+
+impl Provenance {
+    /// Provenance of a run of `scenario` read from `source`.
+    pub fn new(scenario: &Scenario, source: &str) -> Self {
+        Self {
+            slitflow_version: env!("CARGO_PKG_VERSION").to_owned(),
+            git_revision: env!("SLITFLOW_GIT_REVISION").to_owned(),
+            scenario_source: source.to_owned(),
+            seed: scenario.simulation.seed,
+            scenario: scenario.clone(),
+        }
+    }
+
+    /// The provenance as `# `-prefixed comment lines for the head of a CSV file: one line of
+    /// version, revision, source and seed, then the scenario as compact JSON.
+    pub fn csv_header(&self) -> String {
+        format!(
+            "# slitflow {} (git {}) scenario {} seed {}\n# scenario {}\n",
+            self.slitflow_version,
+            self.git_revision,
+            self.scenario_source,
+            self.seed,
+            serde_json::to_string(&self.scenario).expect("a scenario serialises")
+        )
+    }
+}

@@ -1,0 +1,79 @@
+//! `summary.json`: the results of a run with its provenance.
+
+use super::Provenance;
+use crate::energy::EnergySample;
+use serde::Serialize;
+
+/// Energy terms as fractions of E_0 (paper Eq. 8-12).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EnergyFractions {
+    /// E_p / E_0.
+    pub potential: f64,
+    /// E_k / E_0.
+    pub kinetic: f64,
+    /// E_s / E_0.
+    pub elastic: f64,
+    /// E_d^p / E_0.
+    pub damping_pp: f64,
+    /// E_d^c / E_0.
+    pub damping_pc: f64,
+    /// E_f^p / E_0.
+    pub friction_pp: f64,
+    /// E_f^c / E_0.
+    pub friction_pc: f64,
+    /// (E_0 - sum) / E_0.
+    pub closure_error: f64,
+    /// Largest |closure error| over the sampled instants.
+    pub max_abs_closure_error: f64,
+}
+
+impl EnergyFractions {
+    /// The fractions of `last`, with the worst closure error seen.
+    pub fn new(last: &EnergySample, e0: f64, max_abs_closure_error: f64) -> Self {
+        let f = last.fractions(e0);
+        Self {
+            potential: f.potential,
+            kinetic: f.kinetic,
+            elastic: f.elastic,
+            damping_pp: f.damping_pp,
+            damping_pc: f.damping_pc,
+            friction_pp: f.friction_pp,
+            friction_pc: f.friction_pc,
+            closure_error: f.closure_error,
+            max_abs_closure_error,
+        }
+    }
+}
+
+/// The summary of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Where the run came from.
+    pub provenance: Provenance,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time, s.
+    pub sim_time_s: f64,
+    /// Number of bodies.
+    pub bodies: usize,
+    /// Number of constituent spheres.
+    pub spheres: usize,
+    /// Total mass of the bodies, kg.
+    pub total_mass_kg: f64,
+    /// Initial total energy E_0, J.
+    pub e0_j: f64,
+    /// Final energy terms as fractions of E_0.
+    pub energy: EnergyFractions,
+    /// Shortest contact duration, s.
+    pub contact_duration_s: f64,
+    /// dt / t_c.
+    pub dt_over_contact_duration: f64,
+    /// Touching contacts at the end.
+    pub contacts: usize,
+    /// Candidate-list rebuilds.
+    pub neighbour_rebuilds: u64,
+    /// Wall-clock time of the time loop, s.
+    pub wall_time_s: f64,
+    /// Bodies times steps per wall-clock second.
+    pub particle_steps_per_second: f64,
+}

@@ -1,0 +1,169 @@
+//! Running a scenario to its end: the time loop, progress, and the files of a run.
+
+use crate::error::Error;
+use crate::output::{write_atomically, EnergyFractions, Provenance, Summary, TimeSeries};
+use crate::scenario::Scenario;
+use crate::simulation::Simulation;
+use crate::timestep::{self, ContactTime};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// How to run.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Folder for `summary.json`, `energy.csv` and `bodies.csv`; nothing is written if `None`.
+    pub out_dir: Option<PathBuf>,
+    /// Show a progress bar on a terminal once the run has taken a few seconds.
+    pub progress: bool,
+}
+
+/// A finished run.
+pub struct RunOutcome {
+    /// The summary (as written to `summary.json`).
+    pub summary: Summary,
+    /// The energy time series (as written to `energy.csv`).
+    pub series: TimeSeries,
+    /// The final state.
+    pub simulation: Simulation,
+}
+
+/// Builds the simulation of a validated scenario and checks its time step against the
+/// shortest contact (printed to stderr).
+pub fn prepare(scenario: &Scenario) -> Result<(Simulation, ContactTime), Error> {
+    let sim = Simulation::new(scenario);
+    let contact = timestep::shortest_contact(&sim)
+        .ok_or_else(|| Error::Usage("the scenario has no spheres".into()))?;
+    timestep::check(&scenario.simulation, &contact)?;
+    Ok((sim, contact))
+}
+
+/// Runs `scenario` (read from `source`) for its duration.
+pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<RunOutcome, Error> {
+    let (mut sim, contact) = prepare(scenario)?;
+    eprintln!(
+        "slitflow: {} bodies, {} spheres; shortest contact t_c = {:.3e} s, dt / t_c = {:.4} ({})",
+        sim.bodies.len(),
+        sim.spheres.len(),
+        contact.t_c,
+        contact.dt_over_tc,
+        contact.pair
+    );
+    let dt = scenario.simulation.dt;
+    let steps = (scenario.simulation.duration / dt).round() as u64;
+    let every = ((scenario.output.interval / dt).round() as u64).max(1);
+    let mut series = TimeSeries::default();
+    let start = Instant::now();
+    let mut bar: Option<ProgressBar> = None;
+    for n in 0..steps {
+        let sample = sim.advance()?;
+        if n % every == 0 {
+            series.rows.push(sample);
+        }
+        if options.progress && n % 200 == 0 {
+            update_progress(&mut bar, start, n, steps, sim.time());
+        }
+    }
+    let last = sim.evaluate();
+    series.rows.push(last);
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+
+    let e0 = sim.ledger.e0.unwrap_or(last.total());
+    let worst = series
+        .rows
+        .iter()
+        .map(|r| r.closure_error.abs())
+        .fold(0.0, f64::max);
+    let provenance = Provenance::new(scenario, source);
+    let summary = Summary {
+        provenance,
+        steps,
+        sim_time_s: sim.time(),
+        bodies: sim.bodies.len(),
+        spheres: sim.spheres.len(),
+        total_mass_kg: sim.bodies.total_mass(),
+        e0_j: e0,
+        energy: EnergyFractions::new(&last, e0, worst),
+        contact_duration_s: contact.t_c,
+        dt_over_contact_duration: contact.dt_over_tc,
+        contacts: last.contacts,
+        neighbour_rebuilds: sim.rebuilds(),
+        wall_time_s: wall,
+        particle_steps_per_second: sim.bodies.len() as f64 * steps as f64 / wall.max(1e-9),
+    };
+    if let Some(dir) = &options.out_dir {
+        write_outputs(dir, &summary, &series, &mut sim)?;
+    }
+    Ok(RunOutcome {
+        summary,
+        series,
+        simulation: sim,
+    })
+}
+
+fn update_progress(bar: &mut Option<ProgressBar>, start: Instant, n: u64, steps: u64, t: f64) {
+    if bar.is_none() && start.elapsed() > Duration::from_secs(3) {
+        let b = ProgressBar::new(steps);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:30} step {pos}/{len}  t = {msg} s  {per_sec}  ETA {eta}",
+            )
+            .expect("the template is valid"),
+        );
+        *bar = Some(b);
+    }
+    if let Some(b) = bar {
+        b.set_position(n);
+        b.set_message(format!("{t:.4}"));
+    }
+}
+
+/// Writes `summary.json`, `energy.csv` and the final state `bodies.csv` into `dir`.
+fn write_outputs(
+    dir: &Path,
+    summary: &Summary,
+    series: &TimeSeries,
+    sim: &mut Simulation,
+) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    series.write_csv(&dir.join("energy.csv"), &summary.provenance)?;
+    write_atomically(&dir.join("bodies.csv"), final_state_csv(summary, sim).as_bytes())?;
+    let json = serde_json::to_string_pretty(summary).expect("a summary serialises");
+    write_atomically(&dir.join("summary.json"), json.as_bytes())
+}
+
+/// The final state of every body, read from the Rapier model of record: pose of the Rapier
+/// body, velocities, and mass.
+fn final_state_csv(summary: &Summary, sim: &mut Simulation) -> String {
+    let model = sim.rapier_model();
+    let mut out = summary.provenance.csv_header();
+    out.push_str("body,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,mass_kg\n");
+    for (i, &h) in model.handles.iter().enumerate() {
+        let rb = &model.bodies[h];
+        let (p, q, v, w) = (rb.translation(), rb.rotation(), rb.linvel(), rb.angvel());
+        writeln!(
+            out,
+            "{i},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            p.x,
+            p.y,
+            p.z,
+            q.w,
+            q.x,
+            q.y,
+            q.z,
+            v.x,
+            v.y,
+            v.z,
+            w.x,
+            w.y,
+            w.z,
+            rb.mass()
+        )
+        .expect("writing to a String cannot fail");
+    }
+    out
+}

@@ -1,0 +1,14 @@
+//! The scenario file: the whole truth of a run (TOML, typed with serde, validated on load).
+//!
+//! Every field is in SI units. Optional fields have defaults that [`Scenario`] writes back
+//! out in full (`slitflow check`, and `provenance.scenario` in every summary), so a reader sees
+//! every number a run used.
+
+mod error;
+mod load;
+mod spec;
+mod validate;
+
+pub use error::ScenarioError;
+pub use load::{load_file, parse_str, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
+pub use spec::*;

@@ -1,0 +1,301 @@
+//! The typed scenario. Units: m, s, kg, Pa, rad.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole run: time stepping, materials and their pair coefficients, bodies, static geometry
+/// and outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Time stepping, gravity and the random seed.
+    pub simulation: SimulationSpec,
+    /// Candidate-pair search.
+    #[serde(default)]
+    pub detection: DetectionSpec,
+    /// Energy bookkeeping (paper Eq. 8-12).
+    #[serde(default)]
+    pub energy: EnergySpec,
+    /// Time series and summaries.
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// Materials, referenced by name from bodies and walls.
+    pub materials: Vec<MaterialSpec>,
+    /// Pair coefficients (friction, damping) for every pair of materials that can touch.
+    #[serde(default)]
+    pub interactions: Vec<InteractionSpec>,
+    /// Bodies placed one by one.
+    #[serde(default)]
+    pub bodies: Vec<BodySpec>,
+    /// Bodies placed on a lattice with seeded random sizes, shapes and jitter.
+    #[serde(default)]
+    pub lattices: Vec<LatticeSpec>,
+    /// Static geometry: planes, boxes and fixed spheres.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
+}
+
+/// Time stepping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Time step, s (paper Table 1: 1e-5).
+    pub dt: f64,
+    /// Simulated time to run, s.
+    pub duration: f64,
+    /// Gravitational acceleration, m/s^2 (paper Table 1: 9.81).
+    #[serde(default = "default_gravity")]
+    pub gravity: [f64; 3],
+    /// Seed of every random choice of the run (lattice sizes, shapes, jitter, orientations).
+    #[serde(default)]
+    pub seed: u64,
+    /// Largest accepted dt / t_c, t_c the shortest contact duration of the run (1 / 5 by
+    /// default).
+    #[serde(default = "default_max_dt_over_tc")]
+    pub max_dt_over_tc: f64,
+    /// Run even when dt / t_c exceeds `max_dt_over_tc` (a warning is printed instead).
+    #[serde(default)]
+    pub allow_large_dt: bool,
+}
+
+/// Candidate-pair search (parry BVH with a Verlet skin).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DetectionSpec {
+    /// Skin, m: pairs closer than the sum of their radii plus the skin are candidates; the list
+    /// is rebuilt when a sphere has moved more than half the skin.
+    #[serde(default = "default_skin")]
+    pub skin: f64,
+}
+
+impl Default for DetectionSpec {
+    fn default() -> Self {
+        Self {
+            skin: default_skin(),
+        }
+    }
+}
+
+/// Energy bookkeeping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnergySpec {
+    /// Height of the zero of potential energy, m, measured against gravity (paper Eq. 8: the
+    /// outflow plain).
+    #[serde(default)]
+    pub datum: f64,
+}
+
+impl Default for EnergySpec {
+    fn default() -> Self {
+        Self { datum: 0.0 }
+    }
+}
+
+/// Outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Simulated time between two rows of the time series, s.
+    #[serde(default = "default_output_interval")]
+    pub interval: f64,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            interval: default_output_interval(),
+        }
+    }
+}
+
+/// A material (paper Table 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Name, referenced by bodies, walls and interactions.
+    pub name: String,
+    /// Young's modulus E, Pa (paper: 1e8).
+    pub youngs_modulus: f64,
+    /// Poisson's ratio nu (paper: 0.25).
+    pub poisson_ratio: f64,
+    /// Bulk density rho_1 of the solid, kg/m^3 (paper: 2650). A clump's two spheres take
+    /// rho_1 alpha^3 / 2 so that the clump keeps the mass of the sphere it replaces
+    /// (REFERENCE.md section 2). Unused for walls.
+    pub density: f64,
+}
+
+/// Coefficients of one pair of materials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InteractionSpec {
+    /// The two materials (order does not matter; a material may pair with itself).
+    pub materials: [String; 2],
+    /// Coulomb friction coefficient mu (paper: 0.577 particle-particle, tan 10 deg
+    /// particle-channel, 0 for smooth walls and dam posts).
+    pub friction: f64,
+    /// Damping coefficient beta of paper Eq. 6 (paper: 0.01).
+    pub damping: f64,
+}
+
+/// One body: a sphere (alpha = 1) or a two-sphere clump (1 < alpha <= 2) that replaces a
+/// sphere of `radius` in place (REFERENCE.md section 2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Radius R of the sphere, or of the sphere the clump replaces, m.
+    pub radius: f64,
+    /// Clump aspect ratio alpha = l / r (paper Fig. 1); 1 is a sphere.
+    #[serde(default = "one")]
+    pub alpha: f64,
+    /// Centre of mass, m.
+    pub position: [f64; 3],
+    /// Direction of the clump's axis (the line through its two centres), any length.
+    #[serde(default = "x_axis")]
+    pub axis: [f64; 3],
+    /// Velocity, m/s.
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Angular velocity, rad/s.
+    #[serde(default)]
+    pub angular_velocity: [f64; 3],
+    /// Material name.
+    pub material: String,
+}
+
+/// Bodies on a cubic lattice with seeded random diameters, shapes, jitter and orientations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeSpec {
+    /// Centre of the first site, m.
+    pub origin: [f64; 3],
+    /// Number of sites along x, y, z.
+    pub count: [u32; 3],
+    /// Distance between neighbouring sites, m.
+    pub spacing: f64,
+    /// Smallest and largest diameter of the (replaced) sphere, m; uniform in between.
+    pub diameter: [f64; 2],
+    /// Largest shift of a site along x, y, z, m; each shift uniform in [-jitter, jitter].
+    #[serde(default)]
+    pub jitter: [f64; 3],
+    /// Clump aspect ratios to draw from with equal probability (1 is a sphere).
+    #[serde(default = "sphere_only")]
+    pub alphas: Vec<f64>,
+    /// Give each clump a uniformly random orientation (else its axis is along x).
+    #[serde(default = "yes")]
+    pub random_orientation: bool,
+    /// Initial velocity of every body, m/s.
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Material name.
+    pub material: String,
+}
+
+impl LatticeSpec {
+    /// Number of bodies the lattice places.
+    pub fn len(&self) -> usize {
+        self.count.iter().map(|&c| c as usize).product()
+    }
+
+    /// True when the lattice places no body.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// A piece of static, rigid geometry. Walls use the particles' contact law with the wall's
+/// material for the pair coefficients (REFERENCE.md section 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub enum WallSpec {
+    /// An infinite plane; bodies stay on the side the normal points to.
+    Plane {
+        /// A point of the plane, m.
+        point: [f64; 3],
+        /// Normal pointing into the domain, any length.
+        normal: [f64; 3],
+        /// Material name.
+        material: String,
+        /// Time at which the wall disappears, s (never when absent).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        remove_at: Option<f64>,
+    },
+    /// A solid box (cuboid).
+    Box {
+        /// Centre, m.
+        center: [f64; 3],
+        /// Half extents along the box's own axes, m.
+        half_extents: [f64; 3],
+        /// Rotation of the box as an axis-angle vector, rad.
+        #[serde(default)]
+        rotation: [f64; 3],
+        /// Material name.
+        material: String,
+        /// Time at which the wall disappears, s (never when absent).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        remove_at: Option<f64>,
+    },
+    /// A fixed sphere (bed roughness).
+    Sphere {
+        /// Centre, m.
+        center: [f64; 3],
+        /// Radius, m.
+        radius: f64,
+        /// Material name.
+        material: String,
+        /// Time at which the wall disappears, s (never when absent).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        remove_at: Option<f64>,
+    },
+}
+
+impl WallSpec {
+    /// The wall's material name.
+    pub fn material(&self) -> &str {
+        match self {
+            WallSpec::Plane { material, .. }
+            | WallSpec::Box { material, .. }
+            | WallSpec::Sphere { material, .. } => material,
+        }
+    }
+
+    /// When the wall disappears, s.
+    pub fn remove_at(&self) -> Option<f64> {
+        match self {
+            WallSpec::Plane { remove_at, .. }
+            | WallSpec::Box { remove_at, .. }
+            | WallSpec::Sphere { remove_at, .. } => *remove_at,
+        }
+    }
+}
+
+fn default_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+
+fn default_max_dt_over_tc() -> f64 {
+    0.2
+}
+
+fn default_skin() -> f64 {
+    0.003
+}
+
+fn default_output_interval() -> f64 {
+    0.01
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn x_axis() -> [f64; 3] {
+    [1.0, 0.0, 0.0]
+}
+
+fn sphere_only() -> Vec<f64> {
+    vec![1.0]
+}
+
+fn yes() -> bool {
+    true
+}
