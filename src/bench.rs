@@ -5,6 +5,7 @@
 use crate::error::Error;
 use crate::run::prepare;
 use crate::scenario::Scenario;
+use crate::simulation::StageTimes;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -32,6 +33,9 @@ pub struct BenchResult {
     pub wall_time_s: f64,
     /// Candidate-list rebuilds during the timed steps.
     pub rebuilds: u64,
+    /// Wall-clock time per stage of the timed steps.
+    #[serde(skip)]
+    pub stage_times: StageTimes,
 }
 
 /// Settles `scenario` until its last wall removal (untimed), then times `steps` steps.
@@ -47,21 +51,23 @@ pub fn run(scenario: &Scenario, steps: u64) -> Result<BenchResult, Error> {
         sim.advance()?;
     }
     sim.evaluate();
+    sim.times = StageTimes::default();
     let rebuilds = sim.rebuilds();
     let start = Instant::now();
     for _ in 0..steps {
         sim.advance()?;
     }
     let wall = start.elapsed().as_secs_f64();
-    let contacts = sim.evaluate().contacts;
+    let contacts = sim.sample().contacts;
     Ok(BenchResult {
         particle_steps_per_second: sim.bodies.len() as f64 * steps as f64 / wall,
-        threads: 1,
+        threads: rayon::current_num_threads(),
         contacts,
         bodies: sim.bodies.len(),
         steps,
         settle_steps,
         wall_time_s: wall,
         rebuilds: sim.rebuilds() - rebuilds,
+        stage_times: sim.times.clone(),
     })
 }

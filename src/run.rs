@@ -1,6 +1,7 @@
 //! Running a scenario to its end: the time loop, progress, and the files of a run.
 
 use crate::error::Error;
+use crate::math::{from_glam, quat_from_glam, Quat, Vec3};
 use crate::output::{write_atomically, EnergyFractions, Provenance, Summary, TimeSeries};
 use crate::scenario::Scenario;
 use crate::simulation::Simulation;
@@ -57,15 +58,15 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
     let start = Instant::now();
     let mut bar: Option<ProgressBar> = None;
     for n in 0..steps {
-        let sample = sim.advance()?;
         if n % every == 0 {
-            series.rows.push(sample);
+            series.rows.push(sim.sample());
         }
+        sim.advance()?;
         if options.progress && n % 200 == 0 {
             update_progress(&mut bar, start, n, steps, sim.time());
         }
     }
-    let last = sim.evaluate();
+    let last = sim.sample();
     series.rows.push(last);
     let wall = start.elapsed().as_secs_f64();
     if let Some(b) = bar {
@@ -91,6 +92,7 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
         contact_duration_s: contact.t_c,
         dt_over_contact_duration: contact.dt_over_tc,
         contacts: last.contacts,
+        candidate_pairs: sim.sphere_contacts.len() + sim.wall_contacts.len(),
         neighbour_rebuilds: sim.rebuilds(),
         wall_time_s: wall,
         particle_steps_per_second: sim.bodies.len() as f64 * steps as f64 / wall.max(1e-9),
@@ -131,37 +133,57 @@ fn write_outputs(
 ) -> Result<(), Error> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     series.write_csv(&dir.join("energy.csv"), &summary.provenance)?;
-    write_atomically(&dir.join("bodies.csv"), final_state_csv(summary, sim).as_bytes())?;
+    write_atomically(
+        &dir.join("bodies.csv"),
+        final_state_csv(summary, sim).as_bytes(),
+    )?;
     let json = serde_json::to_string_pretty(summary).expect("a summary serialises");
     write_atomically(&dir.join("summary.json"), json.as_bytes())
 }
 
-/// The final state of every body, read from the Rapier model of record: pose of the Rapier
-/// body, velocities, and mass.
+/// The final state of every body: pose of the body frame (the clump axis is its x axis),
+/// velocities and mass, read from the Rapier model of record on the Rapier engine and from
+/// the flat state on the core (whose body frame is the principal frame).
 fn final_state_csv(summary: &Summary, sim: &mut Simulation) -> String {
-    let model = sim.rapier_model();
+    let rows: Vec<(Vec3, Quat, Vec3, Vec3, f64)> = match sim.rapier_model() {
+        Some(model) => model
+            .handles
+            .iter()
+            .map(|&h| {
+                let rb = &model.bodies[h];
+                (
+                    from_glam(rb.translation()),
+                    quat_from_glam(*rb.rotation()),
+                    from_glam(rb.linvel()),
+                    from_glam(rb.angvel()),
+                    rb.mass(),
+                )
+            })
+            .collect(),
+        None => {
+            let b = &sim.bodies;
+            (0..b.len())
+                .map(|i| {
+                    (
+                        b.position[i],
+                        b.orientation[i],
+                        b.velocity[i],
+                        b.angular_velocity[i],
+                        b.mass[i],
+                    )
+                })
+                .collect()
+        }
+    };
     let mut out = summary.provenance.csv_header();
-    out.push_str("body,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,mass_kg\n");
-    for (i, &h) in model.handles.iter().enumerate() {
-        let rb = &model.bodies[h];
-        let (p, q, v, w) = (rb.translation(), rb.rotation(), rb.linvel(), rb.angvel());
+    out.push_str(
+        "body,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,mass_kg\n",
+    );
+    for (i, (p, q, v, w, m)) in rows.iter().enumerate() {
         writeln!(
             out,
-            "{i},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-            p.x,
-            p.y,
-            p.z,
-            q.w,
-            q.x,
-            q.y,
-            q.z,
-            v.x,
-            v.y,
-            v.z,
-            w.x,
-            w.y,
-            w.z,
-            rb.mass()
+            "{i},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{m:e}",
+            p.x, p.y, p.z, q.w, q.i, q.j, q.k, v.x, v.y, v.z, w.x, w.y, w.z
         )
         .expect("writing to a String cannot fail");
     }

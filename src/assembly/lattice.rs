@@ -20,9 +20,11 @@ pub(super) fn place(
     for k in 0..nz {
         for j in 0..ny {
             for i in 0..nx {
-                let site = Vec3::from(l.origin) + l.spacing * Vec3::new(i as f64, j as f64, k as f64);
+                let site =
+                    Vec3::from(l.origin) + l.spacing * Vec3::new(i as f64, j as f64, k as f64);
                 let shift = Vec3::from_fn(|c, _| uniform(rng, l.jitter[c]));
-                let diameter = l.diameter[0] + rng.random::<f64>() * (l.diameter[1] - l.diameter[0]);
+                let diameter =
+                    l.diameter[0] + rng.random::<f64>() * (l.diameter[1] - l.diameter[0]);
                 let alpha = l.alphas[rng.random_range(0..l.alphas.len())];
                 let orientation = if l.random_orientation {
                     random_rotation(rng)

@@ -26,8 +26,9 @@ pub fn templates(s: &Scenario, materials: &MaterialTable) -> Vec<BodyTemplate> {
                     bulk_density: materials.get(material).density,
                 },
                 position: Vec3::from(b.position),
-                orientation: Quat::rotation_between(&Vec3::x(), &axis)
-                    .unwrap_or_else(|| Quat::from_axis_angle(&Vec3::z_axis(), std::f64::consts::PI)),
+                orientation: Quat::rotation_between(&Vec3::x(), &axis).unwrap_or_else(|| {
+                    Quat::from_axis_angle(&Vec3::z_axis(), std::f64::consts::PI)
+                }),
                 velocity: Vec3::from(b.velocity),
                 angular_velocity: Vec3::from(b.angular_velocity),
                 material,

@@ -44,24 +44,34 @@ impl ClumpGeometry {
         self.alpha == 1.0
     }
 
+    /// Mass of one constituent sphere, kg: rho 4/3 pi r^3 (evaluated in the order parry uses
+    /// for a ball, so that the two engines agree to the bit).
+    fn sphere_mass(&self) -> f64 {
+        let r = self.sphere_radius();
+        PI * r * r * r * 4.0 / 3.0 * self.sphere_density()
+    }
+
     /// Mass, kg: the sum of the two full constituent spheres (overlap counted twice), which
     /// equals rho_1 4/3 pi R^3, the replaced sphere's mass.
     pub fn mass(&self) -> f64 {
-        let count = if self.is_sphere() { 1.0 } else { 2.0 };
-        count * self.sphere_density() * 4.0 / 3.0 * PI * self.sphere_radius().powi(3)
+        let m_s = self.sphere_mass();
+        if self.is_sphere() {
+            m_s
+        } else {
+            m_s + m_s
+        }
     }
 
     /// Principal moments of inertia, kg m^2: (about the axis, across the axis). Each sphere
     /// contributes 2/5 m_s r^2, plus the parallel-axis term m_s (s/2)^2 across the axis.
     pub fn principal_inertia(&self) -> (f64, f64) {
-        let r = self.sphere_radius();
+        let (r, m_s) = (self.sphere_radius(), self.sphere_mass());
+        let own = r * r * 2.0 / 5.0 * m_s;
         if self.is_sphere() {
-            let i = 0.4 * self.mass() * r * r;
-            return (i, i);
+            return (own, own);
         }
-        let m_s = self.mass() / 2.0;
         let half = self.spacing() / 2.0;
-        let own = 0.4 * m_s * r * r;
-        (2.0 * own, 2.0 * (own + m_s * half * half))
+        let across = own + m_s * half * half;
+        (own + own, across + across)
     }
 }

@@ -1,6 +1,7 @@
 //! Rigid-body state of every body, as flat arrays (structure of arrays).
 
 use crate::math::{Quat, Vec3};
+use crate::parallel;
 
 /// State of all bodies. Orientations map the body's principal frame to the world, so the
 /// inertia tensor is diagonal in the body frame.
@@ -20,6 +21,9 @@ pub struct BodySet {
     pub mass: Vec<f64>,
     /// Principal moments of inertia, kg m^2.
     pub inertia: Vec<Vec3>,
+    /// The principal axis of symmetry (0, 1, 2): the one whose moment differs from the other
+    /// two (any for a sphere).
+    pub symmetry_axis: Vec<usize>,
     /// Force accumulated this step, N.
     pub force: Vec<Vec3>,
     /// Torque about the centre of mass accumulated this step, N m.
@@ -37,6 +41,7 @@ impl BodySet {
             angular_velocity: Vec::with_capacity(n),
             mass: Vec::with_capacity(n),
             inertia: Vec::with_capacity(n),
+            symmetry_axis: Vec::with_capacity(n),
             force: Vec::with_capacity(n),
             torque: Vec::with_capacity(n),
         }
@@ -71,6 +76,15 @@ impl BodySet {
         self.angular_velocity.push(angular_velocity);
         self.mass.push(mass);
         self.inertia.push(inertia);
+        let mean = inertia.mean();
+        let odd = (0..3)
+            .max_by(|&a, &b| {
+                (inertia[a] - mean)
+                    .abs()
+                    .total_cmp(&(inertia[b] - mean).abs())
+            })
+            .expect("three moments");
+        self.symmetry_axis.push(odd);
         self.force.push(Vec3::zeros());
         self.torque.push(Vec3::zeros());
     }
@@ -89,15 +103,13 @@ impl BodySet {
     /// torque M of this step and `gravity` g in m/s^2.
     pub fn kinetic_energy(&self, gravity: &Vec3, dt: f64) -> f64 {
         let half = 0.5 * dt;
-        (0..self.len())
-            .map(|i| {
-                let v = self.velocity[i] + (self.force[i] / self.mass[i] + gravity) * half;
-                let l = self.angular_momentum[i] + self.torque[i] * half;
-                let body = self.orientation[i].inverse() * l;
-                0.5 * self.mass[i] * v.norm_squared()
-                    + 0.5 * body.component_div(&self.inertia[i]).dot(&body)
-            })
-            .sum()
+        parallel::sum(self.len(), |i| {
+            let v = self.velocity[i] + (self.force[i] / self.mass[i] + gravity) * half;
+            let l = self.angular_momentum[i] + self.torque[i] * half;
+            let body = self.orientation[i].inverse() * l;
+            0.5 * self.mass[i] * v.norm_squared()
+                + 0.5 * body.component_div(&self.inertia[i]).dot(&body)
+        })
     }
 
     /// Potential energy, J (paper Eq. 8): sum of m g h with h the height of the centre of mass
@@ -108,9 +120,9 @@ impl BodySet {
             return 0.0;
         }
         let up = -gravity / g;
-        (0..self.len())
-            .map(|i| self.mass[i] * g * (up.dot(&self.position[i]) - datum))
-            .sum()
+        parallel::sum(self.len(), |i| {
+            self.mass[i] * g * (up.dot(&self.position[i]) - datum)
+        })
     }
 
     /// Total mass, kg.

@@ -3,6 +3,7 @@
 use super::{BodyIndex, BodySet};
 use crate::material::MaterialId;
 use crate::math::Vec3;
+use rayon::prelude::*;
 
 /// Every sphere of every body, as flat arrays. A body's spheres are contiguous.
 #[derive(Debug, Clone, Default)]
@@ -41,14 +42,18 @@ impl SphereSet {
 
     /// Places every sphere from its body's pose.
     pub fn update_positions(&mut self, bodies: &BodySet) {
-        for (k, p) in self.position.iter_mut().enumerate() {
-            let b = self.body[k] as usize;
-            let offset = &self.offset[k];
-            *p = if *offset == Vec3::zeros() {
-                bodies.position[b]
-            } else {
-                bodies.position[b] + bodies.orientation[b] * offset
-            };
-        }
+        let (body, offset) = (&self.body, &self.offset);
+        self.position
+            .par_iter_mut()
+            .with_min_len(1024)
+            .enumerate()
+            .for_each(|(k, p)| {
+                let b = body[k] as usize;
+                *p = if offset[k] == Vec3::zeros() {
+                    bodies.position[b]
+                } else {
+                    bodies.position[b] + bodies.orientation[b] * offset[k]
+                };
+            });
     }
 }

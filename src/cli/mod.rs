@@ -1,9 +1,11 @@
-//! The command line: `slitflow run`, `check` and `bench`.
+//! The command line: `slitflow run`, `check`, `bench` and `compare`.
 
 use crate::bench;
+use crate::compare::{self, ToleranceKind, Tolerances, DEFAULT_TOLERANCES};
 use crate::error::Error;
+use crate::parallel;
 use crate::run::{self, RunOptions};
-use crate::scenario::{self, Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
+use crate::scenario::{self, EngineKind, Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -31,6 +33,15 @@ pub enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Threads for the step (0: one per core); results do not depend on it.
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Print the wall-clock time of each stage of the step.
+        #[arg(long)]
+        profile: bool,
+        /// Engine, overriding `simulation.engine` of the scenario.
+        #[arg(long, value_enum)]
+        engine: Option<EngineKind>,
     },
     /// Validate a scenario and print it with every default filled in.
     Check {
@@ -48,14 +59,42 @@ pub enum Command {
         /// Benchmark another scenario instead of the embedded one.
         #[arg(long)]
         scenario: Option<PathBuf>,
+        /// Threads for the step (0: one per core).
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
+        /// Print the wall-clock time of each stage of the timed steps.
+        #[arg(long)]
+        profile: bool,
+        /// Engine, overriding `simulation.engine` of the scenario.
+        #[arg(long, value_enum)]
+        engine: Option<EngineKind>,
+    },
+    /// Compare two runs' outputs quantity by quantity against a tolerance table; exit code 0
+    /// when all agree, 1 when any does not.
+    Compare {
+        /// First run's output folder.
+        run_a: PathBuf,
+        /// Second run's output folder.
+        run_b: PathBuf,
+        /// Tolerance table (TOML) instead of the repository's `tolerances.toml`.
+        #[arg(long)]
+        tolerances: Option<PathBuf>,
     },
 }
 
 /// Runs the command line; returns the process exit code (0 success, 2 bad input, 1 failure).
 pub fn main() -> i32 {
     let cli = Cli::parse();
-    match execute(cli.command) {
-        Ok(()) => 0,
+    let threads = match &cli.command {
+        Command::Run { threads, .. } | Command::Bench { threads, .. } => *threads,
+        Command::Check { .. } | Command::Compare { .. } => 1,
+    };
+    let result = parallel::with_threads(threads, || execute(cli.command))
+        .map_err(Error::Usage)
+        .and_then(|r| r);
+    match result {
+        Ok(true) => 0,
+        Ok(false) => 1,
         Err(e) => {
             eprintln!("slitflow: error: {e}");
             e.exit_code()
@@ -63,21 +102,40 @@ pub fn main() -> i32 {
     }
 }
 
-fn load(path: Option<&Path>, embedded: &str, name: &str) -> Result<(Scenario, String), Error> {
-    Ok(match path {
+/// Loads the scenario at `path` (or the embedded one) and applies the engine override.
+fn load(
+    path: Option<&Path>,
+    embedded: &str,
+    name: &str,
+    engine: Option<EngineKind>,
+) -> Result<(Scenario, String), Error> {
+    let (mut s, source) = match path {
         Some(p) => (scenario::load_file(p)?, p.display().to_string()),
         None => (scenario::parse_str(embedded, name)?, name.to_owned()),
-    })
+    };
+    if let Some(e) = engine {
+        s.simulation.engine = e;
+    }
+    Ok((s, source))
 }
 
-fn execute(command: Command) -> Result<(), Error> {
+/// Runs one command; `Ok(false)` when it ran but found a disagreement (`compare`).
+fn execute(command: Command) -> Result<bool, Error> {
     match command {
         Command::Run {
             scenario,
             out,
             quiet,
+            threads: _,
+            profile,
+            engine,
         } => {
-            let (s, source) = load(scenario.as_deref(), DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME)?;
+            let (s, source) = load(
+                scenario.as_deref(),
+                DEFAULT_SCENARIO,
+                DEFAULT_SCENARIO_NAME,
+                engine,
+            )?;
             let options = RunOptions {
                 out_dir: Some(out.clone()),
                 progress: !quiet && std::io::stderr().is_terminal(),
@@ -104,13 +162,22 @@ fn execute(command: Command) -> Result<(), Error> {
                 e.closure_error,
                 e.max_abs_closure_error
             );
-            println!("wrote {}/summary.json, energy.csv, bodies.csv", out.display());
-            Ok(())
+            if profile {
+                print!("stage times:\n{}", outcome.simulation.times);
+            }
+            println!(
+                "wrote {}/summary.json, energy.csv, bodies.csv",
+                out.display()
+            );
+            Ok(true)
         }
         Command::Check { scenario } => {
             let s = scenario::load_file(&scenario)?;
             let (_, contact) = run::prepare(&s)?;
-            print!("{}", toml::to_string_pretty(&s).expect("a scenario serialises"));
+            print!(
+                "{}",
+                toml::to_string_pretty(&s).expect("a scenario serialises")
+            );
             eprintln!(
                 "{}: valid; shortest contact t_c = {:.3e} s, dt / t_c = {:.4} ({})",
                 scenario.display(),
@@ -118,24 +185,31 @@ fn execute(command: Command) -> Result<(), Error> {
                 contact.dt_over_tc,
                 contact.pair
             );
-            Ok(())
+            Ok(true)
         }
         Command::Bench {
             json,
             steps,
             scenario,
+            threads: _,
+            profile,
+            engine,
         } => {
             let (s, _) = load(
                 scenario.as_deref(),
                 bench::BENCH_SCENARIO,
                 bench::BENCH_SCENARIO_NAME,
+                engine,
             )?;
             let r = bench::run(&s, steps)?;
             if json {
-                println!("{}", serde_json::to_string(&r).expect("a result serialises"));
+                println!(
+                    "{}",
+                    serde_json::to_string(&r).expect("a result serialises")
+                );
             } else {
                 println!(
-                    "{:.3e} particle-steps/s ({} bodies, {} steps in {:.2} s, {} thread, \
+                    "{:.3e} particle-steps/s ({} bodies, {} steps in {:.2} s, {} threads, \
                      {} contacts, {} rebuilds)",
                     r.particle_steps_per_second,
                     r.bodies,
@@ -146,7 +220,44 @@ fn execute(command: Command) -> Result<(), Error> {
                     r.rebuilds
                 );
             }
-            Ok(())
+            if profile {
+                eprint!("stage times:\n{}", r.stage_times);
+            }
+            Ok(true)
+        }
+        Command::Compare {
+            run_a,
+            run_b,
+            tolerances,
+        } => {
+            let table = match &tolerances {
+                Some(p) => {
+                    let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
+                    Tolerances::parse(&text, &p.display().to_string())?
+                }
+                None => Tolerances::parse(DEFAULT_TOLERANCES, "tolerances.toml")?,
+            };
+            let rows = compare::compare(&run_a, &run_b, &table)?;
+            println!(
+                "{:<28} {:>14} {:>14} {:>12} {:>12}  verdict",
+                "quantity", "A", "B", "difference", "tolerance"
+            );
+            for r in &rows {
+                let kind = match r.tolerance.kind {
+                    ToleranceKind::Absolute => "abs",
+                    ToleranceKind::Relative => "rel",
+                };
+                println!(
+                    "{:<28} {:>14.6e} {:>14.6e} {:>12.3e} {:>8.1e} {kind}  {}",
+                    r.quantity,
+                    r.a,
+                    r.b,
+                    r.difference,
+                    r.tolerance.tolerance,
+                    if r.agrees { "agrees" } else { "DIFFERS" }
+                );
+            }
+            Ok(rows.iter().all(|r| r.agrees))
         }
     }
 }

@@ -28,14 +28,16 @@ impl ContactList {
         self.pairs.is_empty()
     }
 
-    /// Replaces the candidates by `pairs` (any order), mixing coefficients with `params` and
-    /// keeping the history of every pair that was already a candidate.
+    /// Replaces the candidates by `pairs` (any order; repeats are dropped), mixing
+    /// coefficients with `params` and keeping the history of every pair that was already a
+    /// candidate.
     pub fn replace(
         &mut self,
         mut pairs: Vec<(SphereIndex, u32)>,
         params: impl Fn(SphereIndex, u32) -> PairParams,
     ) {
         pairs.sort_unstable();
+        pairs.dedup();
         let mut history = Vec::with_capacity(pairs.len());
         let mut old = 0;
         for pair in &pairs {
@@ -52,5 +54,25 @@ impl ContactList {
         self.params = pairs.iter().map(|&(a, b)| params(a, b)).collect();
         self.history = history;
         self.pairs = pairs;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    #[test]
+    fn history_follows_pairs_across_a_rebuild() {
+        let mut list = ContactList::default();
+        list.replace(vec![(3, 4), (0, 1), (1, 2)], |_, _| PairParams::default());
+        assert_eq!(list.pairs, vec![(0, 1), (1, 2), (3, 4)]);
+        list.history[1].force = Vec3::new(1.0, 2.0, 3.0);
+        list.history[2].force = Vec3::new(4.0, 5.0, 6.0);
+        list.replace(vec![(3, 4), (0, 2), (1, 2)], |_, _| PairParams::default());
+        assert_eq!(list.pairs, vec![(0, 2), (1, 2), (3, 4)]);
+        assert_eq!(list.history[0].force, Vec3::zeros());
+        assert_eq!(list.history[1].force, Vec3::new(1.0, 2.0, 3.0));
+        assert_eq!(list.history[2].force, Vec3::new(4.0, 5.0, 6.0));
     }
 }

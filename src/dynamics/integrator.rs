@@ -4,21 +4,48 @@
 use super::rotation::free_rotation;
 use crate::body::BodySet;
 use crate::math::Vec3;
+use crate::parallel::CHUNK;
+use rayon::prelude::*;
 
 /// Advances every body by `dt` s under its accumulated force and torque and `gravity`
 /// (m/s^2): v += (F / m + g) dt, x += v dt (paper Eq. 1); L += M dt, then the orientation
 /// turns by the torque-free motion of the full inertia tensor over dt (paper Eq. 2).
-pub fn integrate(bodies: &mut BodySet, gravity: &Vec3, dt: f64) {
-    for i in 0..bodies.len() {
-        let v = bodies.velocity[i] + (bodies.force[i] / bodies.mass[i] + gravity) * dt;
-        bodies.velocity[i] = v;
-        bodies.position[i] += v * dt;
-        bodies.angular_momentum[i] += bodies.torque[i] * dt;
-        bodies.angular_velocity[i] = free_rotation(
-            &mut bodies.orientation[i],
-            &bodies.angular_momentum[i],
-            &bodies.inertia[i],
-            dt,
-        );
-    }
+/// Returns the first body whose new state is not finite, if any.
+pub fn integrate(bodies: &mut BodySet, gravity: &Vec3, dt: f64) -> Option<usize> {
+    let BodySet {
+        position,
+        velocity,
+        orientation,
+        angular_momentum,
+        angular_velocity,
+        mass,
+        inertia,
+        symmetry_axis,
+        force,
+        torque,
+    } = bodies;
+    (
+        position.par_chunks_mut(CHUNK),
+        velocity.par_chunks_mut(CHUNK),
+        orientation.par_chunks_mut(CHUNK),
+        angular_momentum.par_chunks_mut(CHUNK),
+        angular_velocity.par_chunks_mut(CHUNK),
+    )
+        .into_par_iter()
+        .enumerate()
+        .filter_map(|(c, (x, v, q, l, w))| {
+            let mut first_bad = None;
+            for j in 0..x.len() {
+                let i = c * CHUNK + j;
+                v[j] += (force[i] / mass[i] + gravity) * dt;
+                x[j] += v[j] * dt;
+                l[j] += torque[i] * dt;
+                w[j] = free_rotation(&mut q[j], &l[j], &inertia[i], symmetry_axis[i], dt);
+                if first_bad.is_none() && !(x[j].sum() + v[j].sum() + w[j].sum()).is_finite() {
+                    first_bad = Some(i);
+                }
+            }
+            first_bad
+        })
+        .min()
 }

@@ -4,4 +4,3 @@ mod integrator;
 mod rotation;
 
 pub use integrator::integrate;
-pub use rotation::free_rotation;

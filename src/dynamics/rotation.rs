@@ -1,35 +1,59 @@
-//! Torque-free rotation of a rigid body with a full (principal) inertia tensor.
+//! Torque-free rotation of a rigid body with a full, axially symmetric inertia tensor (every
+//! body here is a sphere or a clump of two equal spheres).
 
 use crate::math::{Quat, Vec3};
 
-/// Turns `orientation` (principal frame to world) by the torque-free motion over `dt` s of a
-/// body with world angular momentum `momentum` (kg m^2/s) and principal moments `inertia`
-/// (kg m^2), and returns the new world angular velocity, rad/s.
+/// Turns `orientation` (principal frame to world) by the exact torque-free motion over `dt` s
+/// of a symmetric top with world angular momentum `momentum` L (kg m^2/s), principal moments
+/// `inertia` (kg m^2) and symmetry axis `axis` (0, 1 or 2 of the principal frame), and returns
+/// the new world angular velocity, rad/s.
 ///
-/// An isotropic body turns about omega = L / I. Otherwise the free-rotor Hamiltonian
-/// sum L_k^2 / (2 I_k) is split into its three terms, each an exact rotation about one
-/// principal axis, composed symmetrically (1, 2, 3, 2, 1 with half steps on 1 and 2): the
-/// angular momentum is kept exactly, the energy error stays bounded at O((omega dt)^2)
-/// without drift, and the quaternion is renormalised.
-pub fn free_rotation(orientation: &mut Quat, momentum: &Vec3, inertia: &Vec3, dt: f64) -> Vec3 {
-    let isotropic = (inertia.x - inertia.y).abs() <= 1e-12 * inertia.x
-        && (inertia.y - inertia.z).abs() <= 1e-12 * inertia.x;
-    if isotropic {
-        let omega = momentum / inertia.x;
-        *orientation = Quat::from_scaled_axis(omega * dt) * *orientation;
-        return omega;
+/// With I_a the moment about the symmetry axis e and I_p the transverse one, the angular
+/// velocity is omega = L / I_p + (1 / I_a - 1 / I_p) (L . e) e, where L and L . e are
+/// constant: the body turns about L at the rate |L| / I_p while spinning about its own axis
+/// at (1 / I_a - 1 / I_p) (L . e), so R(t + dt) = exp(dt L / I_p) R(t) exp(dt spin e_body).
+/// Energy and angular momentum are kept to rounding. A sphere (I_a = I_p) only turns about L.
+#[inline]
+pub fn free_rotation(
+    orientation: &mut Quat,
+    momentum: &Vec3,
+    inertia: &Vec3,
+    axis: usize,
+    dt: f64,
+) -> Vec3 {
+    let axial = inertia[axis];
+    let transverse = 0.5 * (inertia.sum() - axial);
+    let precession = momentum / transverse;
+    let mut e = Vec3::zeros();
+    e[axis] = 1.0;
+    let spin = (1.0 / axial - 1.0 / transverse) * momentum.dot(&(*orientation * e));
+    if precession != Vec3::zeros() {
+        *orientation = turn(&(precession * dt)) * *orientation;
     }
-    let mut q = *orientation;
-    let mut body = q.inverse() * momentum;
-    for (axis, h) in [(0, 0.5), (1, 0.5), (2, 1.0), (1, 0.5), (0, 0.5)] {
-        let angle = body[axis] / inertia[axis] * h * dt;
-        let mut turn = Vec3::zeros();
-        turn[axis] = angle;
-        let step = Quat::from_scaled_axis(turn);
-        q *= step;
-        body = step.inverse() * body;
+    if spin != 0.0 {
+        *orientation *= turn(&(e * (spin * dt)));
     }
-    q.renormalize();
-    *orientation = q;
-    q * (q.inverse() * momentum).component_div(inertia)
+    orientation.renormalize_fast();
+    precession + (*orientation * e) * spin
+}
+
+/// The rotation by the axis-angle vector `angle` (rad). Small angles, the usual case of one
+/// time step, use the Taylor series of cos and sin of the half angle to fifth order (exact to
+/// rounding below 1e-3 rad), larger ones the trigonometric functions.
+#[inline]
+fn turn(angle: &Vec3) -> Quat {
+    let half = angle * 0.5;
+    let a2 = half.norm_squared();
+    if a2 < 1e-6 {
+        let w = 1.0 - a2 / 2.0 + a2 * a2 / 24.0;
+        let s = 1.0 - a2 / 6.0 + a2 * a2 / 120.0;
+        Quat::new_unchecked(nalgebra::Quaternion::new(
+            w,
+            s * half.x,
+            s * half.y,
+            s * half.z,
+        ))
+    } else {
+        Quat::from_scaled_axis(*angle)
+    }
 }

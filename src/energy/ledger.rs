@@ -85,8 +85,18 @@ pub struct EnergyLedger {
 }
 
 impl EnergyLedger {
-    /// Books the losses of one step and returns the sample of this instant.
-    pub fn record(
+    /// Books the losses of one step.
+    pub fn book(&mut self, contacts: &StepEnergy) {
+        let l = &mut self.losses;
+        l.damping_pp += contacts.damping_pp;
+        l.damping_pc += contacts.damping_pc;
+        l.friction_pp += contacts.friction_pp;
+        l.friction_pc += contacts.friction_pc;
+    }
+
+    /// The sample of this instant from E_p and E_k (J) and the contacts of this step; the
+    /// first sample sets E_0.
+    pub fn sample(
         &mut self,
         step: u64,
         time: f64,
@@ -94,11 +104,7 @@ impl EnergyLedger {
         kinetic: f64,
         contacts: &StepEnergy,
     ) -> EnergySample {
-        let l = &mut self.losses;
-        l.damping_pp += contacts.damping_pp;
-        l.damping_pc += contacts.damping_pc;
-        l.friction_pp += contacts.friction_pp;
-        l.friction_pc += contacts.friction_pc;
+        let l = &self.losses;
         let mut sample = EnergySample {
             step,
             time,

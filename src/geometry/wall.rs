@@ -123,12 +123,4 @@ impl Wall {
             }
         }
     }
-
-    /// Signed distance of `x` from a plane wall, m; `None` for other shapes.
-    pub fn plane_distance(&self, x: &Vec3) -> Option<f64> {
-        match &self.shape {
-            WallShape::Plane { point, normal } => Some((x - point).dot(normal)),
-            _ => None,
-        }
-    }
 }

@@ -70,6 +70,8 @@ pub struct Summary {
     pub dt_over_contact_duration: f64,
     /// Touching contacts at the end.
     pub contacts: usize,
+    /// Candidate pairs (sphere-sphere and sphere-wall) at the end.
+    pub candidate_pairs: usize,
     /// Candidate-list rebuilds.
     pub neighbour_rebuilds: u64,
     /// Wall-clock time of the time loop, s.

@@ -52,9 +52,25 @@ pub struct SimulationSpec {
     /// default).
     #[serde(default = "default_max_dt_over_tc")]
     pub max_dt_over_tc: f64,
-    /// Run even when dt / t_c exceeds `max_dt_over_tc` (a warning is printed instead).
+    /// Run even when dt / t_c exceeds `max_dt_over_tc`.
     #[serde(default)]
     pub allow_large_dt: bool,
+    /// The engine: `rapier` (Rapier bodies, parry BVH search) or `core` (slitflow's own
+    /// mass properties and cell grid, no Rapier or parry). Both share the contact law, the
+    /// integrator and the measurements.
+    #[serde(default)]
+    pub engine: EngineKind,
+}
+
+/// Which engine runs a scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum EngineKind {
+    /// Rapier bodies and colliders as the model of record, parry's BVH for the search.
+    #[default]
+    Rapier,
+    /// slitflow's own flat arrays, mass properties and uniform cell grid.
+    Core,
 }
 
 /// Candidate-pair search (parry BVH with a Verlet skin).

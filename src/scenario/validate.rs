@@ -74,7 +74,11 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         let at = |f: &str| format!("lattices[{i}].{f}");
         v.finite3(&l.origin, &at("origin"))?;
         for (k, &c) in l.count.iter().enumerate() {
-            v.ensure(c > 0, &format!("lattices[{i}].count[{k}]"), "must be at least 1")?;
+            v.ensure(
+                c > 0,
+                &format!("lattices[{i}].count[{k}]"),
+                "must be at least 1",
+            )?;
         }
         v.positive(l.spacing, &at("spacing"))?;
         v.positive(l.diameter[0], &format!("lattices[{i}].diameter[0]"))?;
@@ -86,7 +90,11 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         for (k, &j) in l.jitter.iter().enumerate() {
             v.non_negative(j, &format!("lattices[{i}].jitter[{k}]"))?;
         }
-        v.ensure(!l.alphas.is_empty(), &at("alphas"), "must list at least one")?;
+        v.ensure(
+            !l.alphas.is_empty(),
+            &at("alphas"),
+            "must list at least one",
+        )?;
         for (k, &a) in l.alphas.iter().enumerate() {
             v.alpha(a, &format!("lattices[{i}].alphas[{k}]"))?;
         }
@@ -95,7 +103,11 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         particle_materials.insert(l.material.as_str());
     }
     let bodies = s.bodies.len() + s.lattices.iter().map(|l| l.len()).sum::<usize>();
-    v.ensure(bodies > 0, "bodies", "the scenario has no bodies (no [[bodies]] and no [[lattices]])")?;
+    v.ensure(
+        bodies > 0,
+        "bodies",
+        "the scenario has no bodies (no [[bodies]] and no [[lattices]])",
+    )?;
 
     let mut wall_materials = BTreeSet::new();
     for (i, w) in s.walls.iter().enumerate() {
@@ -154,7 +166,12 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
-    fn ensure(&self, ok: bool, field: &str, reason: impl Into<String>) -> Result<(), ScenarioError> {
+    fn ensure(
+        &self,
+        ok: bool,
+        field: &str,
+        reason: impl Into<String>,
+    ) -> Result<(), ScenarioError> {
         if ok {
             Ok(())
         } else {
@@ -163,15 +180,27 @@ impl Checker<'_> {
     }
 
     fn finite(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
-        self.ensure(x.is_finite(), field, format!("must be a finite number, got {x}"))
+        self.ensure(
+            x.is_finite(),
+            field,
+            format!("must be a finite number, got {x}"),
+        )
     }
 
     fn positive(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
-        self.ensure(x > 0.0 && x.is_finite(), field, format!("must be positive, got {x}"))
+        self.ensure(
+            x > 0.0 && x.is_finite(),
+            field,
+            format!("must be positive, got {x}"),
+        )
     }
 
     fn non_negative(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
-        self.ensure(x >= 0.0 && x.is_finite(), field, format!("must not be negative, got {x}"))
+        self.ensure(
+            x >= 0.0 && x.is_finite(),
+            field,
+            format!("must not be negative, got {x}"),
+        )
     }
 
     fn finite3(&self, x: &[f64; 3], field: &str) -> Result<(), ScenarioError> {
@@ -184,7 +213,11 @@ impl Checker<'_> {
 
     fn nonzero3(&self, x: &[f64; 3], field: &str) -> Result<(), ScenarioError> {
         self.finite3(x, field)?;
-        self.ensure(x.iter().any(|&c| c != 0.0), field, "must not be the zero vector")
+        self.ensure(
+            x.iter().any(|&c| c != 0.0),
+            field,
+            "must not be the zero vector",
+        )
     }
 
     /// Clump aspect ratio: 1 (a sphere) up to 2 (two spheres touching at one point); above 2

@@ -1,15 +1,117 @@
 //! Stage 2: contact forces and torques on every body, and the contact energy terms.
+//!
+//! On one thread every contact force goes straight onto its bodies. On more, every candidate
+//! pair writes its force into a buffer beside it (pairs cut into fixed chunks), then every
+//! body gathers the forces of its pairs ([`Incidence`]). Both add, for every body, its
+//! sphere-sphere pairs in pair order and then its sphere-wall pairs, and the energy totals
+//! chunk by chunk in chunk order: any number of threads gives the same bits.
 
 use super::Simulation;
 use crate::body::BodySet;
-use crate::contact::kernel::sphere_sphere;
-use crate::contact::law::{evaluate, tangential::History, ContactForce};
+use crate::contact::incidence::Incidence;
+use crate::contact::kernel::{sphere_sphere, ContactGeometry};
+use crate::contact::law::{evaluate, tangential::History, PairParams};
+use crate::contact::ContactList;
 use crate::energy::StepEnergy;
 use crate::math::Vec3;
+use crate::parallel::{add_in_order, CHUNK};
+use rayon::prelude::*;
 
-/// Clears the accumulators, then adds the force of every touching candidate pair to its
-/// bodies. A candidate that does not touch loses its history (REFERENCE.md section 1: reset
-/// on separation).
+/// The force of one candidate pair this step (zero when it does not touch).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PairForce {
+    /// Force on the pair's first sphere, N.
+    pub force: Vec3,
+    /// Where it acts, m.
+    pub point: Vec3,
+}
+
+/// Energy terms of the contacts of one list, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Totals {
+    elastic: f64,
+    damping: f64,
+    friction: f64,
+    contacts: usize,
+}
+
+impl std::ops::AddAssign for Totals {
+    fn add_assign(&mut self, o: Self) {
+        self.elastic += o.elastic;
+        self.damping += o.damping;
+        self.friction += o.friction;
+        self.contacts += o.contacts;
+    }
+}
+
+/// Positions and velocities of the bodies, read by the contact pass.
+#[derive(Clone, Copy)]
+struct Motion<'a> {
+    position: &'a [Vec3],
+    velocity: &'a [Vec3],
+    angular_velocity: &'a [Vec3],
+}
+
+impl Motion<'_> {
+    /// Velocity of the material point of body `b` at `p`, m/s.
+    #[inline]
+    fn at(&self, b: usize, p: &Vec3) -> Vec3 {
+        self.velocity[b] + self.angular_velocity[b].cross(&(p - self.position[b]))
+    }
+}
+
+/// One contact list's pass: how to find a pair's geometry, whether the partner is a body
+/// (else a wall), and what the pairs read: sphere owners, body motion, the time step (s).
+struct Pass<'a, G: Fn(u32, u32) -> Option<ContactGeometry> + Sync> {
+    geometry: G,
+    with_partner: bool,
+    owner: &'a [u32],
+    motion: Motion<'a>,
+    dt: f64,
+}
+
+impl<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync> Pass<'_, G> {
+    /// The body of sphere `s`.
+    #[inline]
+    fn body(&self, s: u32) -> usize {
+        self.owner[s as usize] as usize
+    }
+
+    /// The force of candidate pair (`a`, `b`) with coefficients `params`, updating its history
+    /// and adding its energy terms to `totals`; `None` (and a reset history) when it does not
+    /// touch.
+    #[inline]
+    fn pair_force(
+        &self,
+        (a, b): (u32, u32),
+        params: &PairParams,
+        history: &mut History,
+        totals: &mut Totals,
+    ) -> Option<PairForce> {
+        let Some(g) = (self.geometry)(a, b) else {
+            *history = History::default();
+            return None;
+        };
+        let mut v_rel = self.motion.at(self.body(a), &g.point);
+        if self.with_partner {
+            v_rel -= self.motion.at(self.body(b), &g.point);
+        }
+        let f = evaluate(params, &g, &v_rel, self.dt, history);
+        *totals += Totals {
+            elastic: f.elastic_energy,
+            damping: f.damping_loss,
+            friction: f.friction_loss,
+            contacts: 1,
+        };
+        Some(PairForce {
+            force: f.force,
+            point: g.point,
+        })
+    }
+}
+
+/// Computes every contact force and the forces and torques on every body. A candidate that
+/// does not touch loses its history (REFERENCE.md section 1: reset on separation).
 pub(super) fn accumulate(sim: &mut Simulation) -> StepEnergy {
     let Simulation {
         bodies,
@@ -17,72 +119,158 @@ pub(super) fn accumulate(sim: &mut Simulation) -> StepEnergy {
         walls,
         sphere_contacts,
         wall_contacts,
+        incidence,
+        pair_forces,
+        wall_forces,
         dt,
         ..
     } = sim;
-    bodies.force.iter_mut().for_each(|f| *f = Vec3::zeros());
-    bodies.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
-    let mut energy = StepEnergy::default();
-
-    for k in 0..sphere_contacts.len() {
-        let (a, b) = sphere_contacts.pairs[k];
-        let (a, b) = (a as usize, b as usize);
-        let Some(g) = sphere_sphere(
-            &spheres.position[a],
-            spheres.radius[a],
-            &spheres.position[b],
-            spheres.radius[b],
-        ) else {
-            sphere_contacts.history[k] = History::default();
-            continue;
+    let (spheres, walls, dt) = (&*spheres, &*walls, *dt);
+    let BodySet {
+        position,
+        velocity,
+        angular_velocity,
+        force,
+        torque,
+        ..
+    } = bodies;
+    let motion = Motion {
+        position,
+        velocity,
+        angular_velocity,
+    };
+    let pairs = Pass {
+        geometry: |a: u32, b: u32| {
+            let (a, b) = (a as usize, b as usize);
+            let (x, r) = (&spheres.position, &spheres.radius);
+            sphere_sphere(&x[a], r[a], &x[b], r[b])
+        },
+        with_partner: true,
+        owner: &spheres.body,
+        motion,
+        dt,
+    };
+    let wall_pairs = Pass {
+        geometry: |s: u32, w: u32| {
+            walls[w as usize].contact(&spheres.position[s as usize], spheres.radius[s as usize])
+        },
+        with_partner: false,
+        owner: &spheres.body,
+        motion,
+        dt,
+    };
+    let (pp, pc) = if rayon::current_num_threads() == 1 {
+        force.iter_mut().for_each(|f| *f = Vec3::zeros());
+        torque.iter_mut().for_each(|t| *t = Vec3::zeros());
+        let mut apply = |b: usize, pf: &PairForce, sign: f64| {
+            let f = pf.force * sign;
+            force[b] += f;
+            torque[b] += (pf.point - motion.position[b]).cross(&f);
         };
-        let (ba, bb) = (spheres.body[a] as usize, spheres.body[b] as usize);
-        let v_rel = point_velocity(bodies, ba, &g.point) - point_velocity(bodies, bb, &g.point);
-        let c = evaluate(&sphere_contacts.params[k], &g, &v_rel, *dt, &mut sphere_contacts.history[k]);
-        apply(bodies, ba, &g.point, &c.force);
-        apply(bodies, bb, &g.point, &-c.force);
-        book(&mut energy, &c, false);
-    }
-
-    for k in 0..wall_contacts.len() {
-        let (s, w) = wall_contacts.pairs[k];
-        let s = s as usize;
-        let Some(g) = walls[w as usize].contact(&spheres.position[s], spheres.radius[s]) else {
-            wall_contacts.history[k] = History::default();
-            continue;
-        };
-        let b = spheres.body[s] as usize;
-        let v_rel = point_velocity(bodies, b, &g.point);
-        let c = evaluate(&wall_contacts.params[k], &g, &v_rel, *dt, &mut wall_contacts.history[k]);
-        apply(bodies, b, &g.point, &c.force);
-        book(&mut energy, &c, true);
-    }
-    energy
-}
-
-/// Velocity of the material point of body `b` at `p`, m/s.
-#[inline]
-fn point_velocity(bodies: &BodySet, b: usize, p: &Vec3) -> Vec3 {
-    bodies.velocity[b] + bodies.angular_velocity[b].cross(&(p - bodies.position[b]))
-}
-
-/// Adds force `f` acting at `p` to body `b`, with its torque about the centre of mass.
-#[inline]
-fn apply(bodies: &mut BodySet, b: usize, p: &Vec3, f: &Vec3) {
-    bodies.force[b] += f;
-    bodies.torque[b] += (p - bodies.position[b]).cross(f);
-}
-
-/// Adds one contact's energy terms to the particle-particle or particle-channel totals.
-#[inline]
-fn book(energy: &mut StepEnergy, c: &ContactForce, channel: bool) {
-    energy.elastic += c.elastic_energy;
-    energy.contacts += 1;
-    if channel {
-        energy.damping_pc += c.damping_loss;
-        energy.friction_pc += c.friction_loss;
+        let pp = serial_pass(sphere_contacts, &pairs, &mut apply);
+        let pc = serial_pass(wall_contacts, &wall_pairs, &mut apply);
+        (pp, pc)
     } else {
-        energy.damping_pp += c.damping_loss;
-        energy.friction_pp += c.friction_loss;
+        let pp = parallel_pass(sphere_contacts, pair_forces, &pairs);
+        let pc = parallel_pass(wall_contacts, wall_forces, &wall_pairs);
+        gather(
+            force,
+            torque,
+            motion.position,
+            incidence,
+            pair_forces,
+            wall_forces,
+        );
+        (pp, pc)
+    };
+    StepEnergy {
+        elastic: pp.elastic + pc.elastic,
+        damping_pp: pp.damping,
+        damping_pc: pc.damping,
+        friction_pp: pp.friction,
+        friction_pc: pc.friction,
+        contacts: pp.contacts + pc.contacts,
     }
+}
+
+/// One thread: evaluates every candidate of `list` and applies each force at once with
+/// `apply(body, force, sign)`.
+fn serial_pass<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync>(
+    list: &mut ContactList,
+    pass: &Pass<G>,
+    apply: &mut impl FnMut(usize, &PairForce, f64),
+) -> Totals {
+    let mut chunks = Vec::with_capacity(list.len().div_ceil(CHUNK));
+    for (c, history) in list.history.chunks_mut(CHUNK).enumerate() {
+        let mut chunk = Totals::default();
+        for (j, h) in history.iter_mut().enumerate() {
+            let k = c * CHUNK + j;
+            let pair = list.pairs[k];
+            if let Some(pf) = pass.pair_force(pair, &list.params[k], h, &mut chunk) {
+                apply(pass.body(pair.0), &pf, 1.0);
+                if pass.with_partner {
+                    apply(pass.body(pair.1), &pf, -1.0);
+                }
+            }
+        }
+        chunks.push(chunk);
+    }
+    add_in_order(chunks)
+}
+
+/// Many threads: evaluates every candidate of `list` into `out` (zero when not touching).
+fn parallel_pass<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync>(
+    list: &mut ContactList,
+    out: &mut Vec<PairForce>,
+    pass: &Pass<G>,
+) -> Totals {
+    out.resize(list.len(), PairForce::default());
+    let (pairs, params) = (&list.pairs, &list.params);
+    let partials = out
+        .par_chunks_mut(CHUNK)
+        .zip(list.history.par_chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(c, (out, history))| {
+            let mut chunk = Totals::default();
+            for (j, (o, h)) in out.iter_mut().zip(history).enumerate() {
+                let k = c * CHUNK + j;
+                *o = pass
+                    .pair_force(pairs[k], &params[k], h, &mut chunk)
+                    .unwrap_or_default();
+            }
+            chunk
+        })
+        .collect::<Vec<Totals>>();
+    add_in_order(partials)
+}
+
+/// Sets every body's force and torque (about its centre of mass) to the sum of its pairs'.
+fn gather(
+    force: &mut [Vec3],
+    torque: &mut [Vec3],
+    position: &[Vec3],
+    incidence: &Incidence,
+    pairs: &[PairForce],
+    walls: &[PairForce],
+) {
+    force
+        .par_iter_mut()
+        .zip(torque.par_iter_mut())
+        .with_min_len(1024)
+        .enumerate()
+        .for_each(|(b, (f, t))| {
+            let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
+            for i in incidence.of(b) {
+                let p = if i.wall {
+                    &walls[i.pair]
+                } else {
+                    &pairs[i.pair]
+                };
+                let pf = if i.second { -p.force } else { p.force };
+                fs += pf;
+                ts += (p.point - position[b]).cross(&pf);
+            }
+            *f = fs;
+            *t = ts;
+        });
 }

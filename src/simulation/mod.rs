@@ -2,18 +2,24 @@
 //! record and the energy ledger. [`step`] holds the stage order of one step.
 
 mod forces;
+mod profile;
 pub mod step;
 
+pub use profile::StageTimes;
+
 use crate::assembly;
-use crate::body::{BodySet, BodyTemplate, SphereSet};
+use crate::body::{BodySet, SphereSet};
+use crate::contact::incidence::Incidence;
 use crate::contact::ContactList;
-use crate::detection::BroadPhase;
-use crate::energy::{EnergyLedger, EnergySample};
+use crate::detection::{BvhSearch, Detector, GridSearch, Search, SkinTracker};
+use crate::energy::{EnergyLedger, StepEnergy};
+use crate::engine::core;
+use crate::engine::rapier::RapierModel;
 use crate::geometry::Wall;
 use crate::material::MaterialTable;
 use crate::math::Vec3;
-use crate::rapier_model::RapierModel;
-use crate::scenario::Scenario;
+use crate::scenario::{EngineKind, Scenario};
+use forces::PairForce;
 
 /// Everything one run advances.
 pub struct Simulation {
@@ -29,8 +35,8 @@ pub struct Simulation {
     pub sphere_contacts: ContactList,
     /// Candidate sphere-wall contacts.
     pub wall_contacts: ContactList,
-    /// Rapier bodies and colliders (model of record).
-    pub rapier: RapierModel,
+    /// Rapier bodies and colliders (model of record; `None` on the core engine).
+    pub rapier: Option<RapierModel>,
     /// Energy budget.
     pub ledger: EnergyLedger,
     /// Gravity, m/s^2.
@@ -39,28 +45,34 @@ pub struct Simulation {
     pub dt: f64,
     /// Steps taken.
     pub step: u64,
-    broad_phase: BroadPhase,
+    /// Wall-clock time per stage so far.
+    pub times: StageTimes,
+    incidence: Incidence,
+    pair_forces: Vec<PairForce>,
+    wall_forces: Vec<PairForce>,
+    detector: Detector,
     datum: f64,
-    evaluated: Option<EnergySample>,
+    evaluated: Option<StepEnergy>,
 }
 
 impl Simulation {
-    /// Builds the run described by a validated scenario.
+    /// Builds the run described by a validated scenario, on the engine it names.
     pub fn new(scenario: &Scenario) -> Self {
         let materials = MaterialTable::from_scenario(scenario);
         let templates = assembly::templates(scenario, &materials);
-        Self::from_templates(scenario, materials, &templates)
-    }
-
-    /// Builds the run from explicit body templates (the scenario's bodies are ignored).
-    pub fn from_templates(
-        scenario: &Scenario,
-        materials: MaterialTable,
-        templates: &[BodyTemplate],
-    ) -> Self {
-        let rapier = RapierModel::build(templates, &scenario.walls);
-        let (bodies, mut spheres) = rapier.flat_state(templates);
-        spheres.update_positions(&bodies);
+        let skin = SkinTracker::new(scenario.detection.skin);
+        let (rapier, (bodies, spheres), search) = match scenario.simulation.engine {
+            EngineKind::Rapier => {
+                let model = RapierModel::build(&templates, &scenario.walls);
+                let state = model.flat_state(&templates);
+                (Some(model), state, Search::Bvh(BvhSearch::default()))
+            }
+            EngineKind::Core => (
+                None,
+                core::flat_state(&templates),
+                Search::Grid(GridSearch::default()),
+            ),
+        };
         let walls = scenario
             .walls
             .iter()
@@ -78,7 +90,14 @@ impl Simulation {
             gravity: Vec3::from(scenario.simulation.gravity),
             dt: scenario.simulation.dt,
             step: 0,
-            broad_phase: BroadPhase::new(scenario.detection.skin),
+            times: StageTimes::default(),
+            incidence: Incidence::default(),
+            pair_forces: Vec::new(),
+            wall_forces: Vec::new(),
+            detector: Detector {
+                tracker: skin,
+                search,
+            },
             datum: scenario.energy.datum,
             evaluated: None,
         }
@@ -91,12 +110,14 @@ impl Simulation {
 
     /// Number of candidate-list rebuilds so far.
     pub fn rebuilds(&self) -> u64 {
-        self.broad_phase.rebuilds()
+        self.detector.tracker.rebuilds()
     }
 
-    /// Brings the Rapier bodies up to date with the flat state and returns them.
-    pub fn rapier_model(&mut self) -> &RapierModel {
-        self.rapier.sync(&self.bodies);
-        &self.rapier
+    /// Brings the Rapier bodies up to date with the flat state and returns them (`None` on
+    /// the core engine).
+    pub fn rapier_model(&mut self) -> Option<&RapierModel> {
+        let model = self.rapier.as_mut()?;
+        model.sync(&self.bodies);
+        Some(model)
     }
 }

@@ -4,33 +4,52 @@
 //!    has gone (broad phase), at the positions of this step;
 //! 2. **forces**: contact kernels and the contact law on every candidate, at the same
 //!    positions, so forces of step n come from the positions of step n (no lag);
-//! 3. **measure**: the energy ledger books this step's losses and samples E_p, E_k and E_s
-//!    of this instant (before the integration, so every term refers to the same state);
+//! 3. **measure**: the energy ledger books this step's losses; a sample of E_p, E_k and
+//!    E_s, when asked for, is taken here, before the integration, so every term refers to
+//!    the same state;
 //! 4. **integrate**: symplectic Euler to the next step.
 //!
-//! Recording (time series, summaries) is done by the caller from the sample [`Simulation::evaluate`] returns.
+//! Recording (time series, summaries) is done by the caller from [`Simulation::sample`].
 
-use super::{forces, Simulation};
+use super::{forces, Simulation, StageTimes};
 use crate::contact::law::{PairParams, Partner, Side};
 use crate::dynamics::integrate;
 use crate::energy::EnergySample;
 use crate::error::Error;
+use std::time::Instant;
 
 impl Simulation {
-    /// Stages 1 to 3 at the current state; returns this instant's energy sample. Calling it
-    /// again before [`Simulation::integrate`] returns the same sample without recomputing.
-    pub fn evaluate(&mut self) -> EnergySample {
-        if let Some(sample) = self.evaluated {
-            return sample;
+    /// Stages 1 to 3 at the current state: detect, forces, and booking this step's losses.
+    /// Calling it again before [`Simulation::integrate`] does nothing. At step 0 it takes
+    /// the first sample, which sets E_0.
+    pub fn evaluate(&mut self) {
+        if self.evaluated.is_some() {
+            return;
         }
+        let start = Instant::now();
         self.detect();
+        let start = StageTimes::lap(&mut self.times.detect, start);
         let contacts = forces::accumulate(self);
+        self.ledger.book(&contacts);
+        StageTimes::lap(&mut self.times.forces, start);
+        self.evaluated = Some(contacts);
+        if self.ledger.e0.is_none() {
+            self.sample();
+        }
+    }
+
+    /// The energy sample of this instant (stage 3, on demand: E_p and E_k cost a pass over
+    /// the bodies, so they are computed only when a sample is taken).
+    pub fn sample(&mut self) -> EnergySample {
+        self.evaluate();
+        let start = Instant::now();
+        let contacts = self.evaluated.expect("evaluated above");
         let potential = self.bodies.potential_energy(&self.gravity, self.datum);
         let kinetic = self.bodies.kinetic_energy(&self.gravity, self.dt);
         let sample = self
             .ledger
-            .record(self.step, self.time(), potential, kinetic, &contacts);
-        self.evaluated = Some(sample);
+            .sample(self.step, self.time(), potential, kinetic, &contacts);
+        StageTimes::lap(&mut self.times.measure, start);
         sample
     }
 
@@ -38,15 +57,12 @@ impl Simulation {
     /// (run first if it was not). Fails on a non-finite state, naming the body and step.
     pub fn integrate(&mut self) -> Result<(), Error> {
         self.evaluate();
-        integrate(&mut self.bodies, &self.gravity, self.dt);
+        let start = Instant::now();
+        let bad = integrate(&mut self.bodies, &self.gravity, self.dt);
         self.spheres.update_positions(&self.bodies);
+        StageTimes::lap(&mut self.times.integrate, start);
         self.evaluated = None;
         self.step += 1;
-        let bad = (0..self.bodies.len()).find(|&i| {
-            !(self.bodies.position[i].iter().all(|c| c.is_finite())
-                && self.bodies.velocity[i].iter().all(|c| c.is_finite())
-                && self.bodies.angular_velocity[i].iter().all(|c| c.is_finite()))
-        });
         match bad {
             Some(body) => Err(Error::Unstable {
                 step: self.step,
@@ -58,19 +74,24 @@ impl Simulation {
     }
 
     /// One whole step: [`Simulation::evaluate`] then [`Simulation::integrate`].
-    pub fn advance(&mut self) -> Result<EnergySample, Error> {
-        let sample = self.evaluate();
-        self.integrate()?;
-        Ok(sample)
+    pub fn advance(&mut self) -> Result<(), Error> {
+        self.evaluate();
+        self.integrate()
     }
 
     /// Stage 1: rebuilds the candidate lists when they may miss a contact.
     fn detect(&mut self) {
         let t = self.time();
-        if !self.broad_phase.is_stale(&self.spheres, &self.walls, t) {
+        if !self
+            .detector
+            .tracker
+            .is_stale(&self.spheres, &self.walls, t)
+        {
             return;
         }
-        let found = self.broad_phase.rebuild(&self.spheres, &self.walls, t);
+        self.detector.tracker.mark(&self.spheres, &self.walls, t);
+        let present = self.detector.tracker.present().to_vec();
+        let found = self.detector.rebuild(&self.spheres, &self.walls, &present);
         let (spheres, bodies, materials, walls) =
             (&self.spheres, &self.bodies, &self.materials, &self.walls);
         let side = |s: u32| {
@@ -94,5 +115,11 @@ impl Simulation {
             let wall = &walls[w as usize];
             mix(s, &wall.partner(), wall.material)
         });
+        self.incidence.rebuild(
+            self.bodies.len(),
+            &self.spheres,
+            &self.sphere_contacts.pairs,
+            &self.wall_contacts.pairs,
+        );
     }
 }

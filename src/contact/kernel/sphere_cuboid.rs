@@ -42,3 +42,65 @@ pub fn sphere_cuboid(
         point: center + rotation * surface,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit_box(x: Vec3) -> Option<ContactGeometry> {
+        sphere_cuboid(
+            &x,
+            0.1,
+            &Vec3::zeros(),
+            &Quat::identity(),
+            &Vec3::new(1.0, 1.0, 1.0),
+        )
+    }
+
+    #[test]
+    fn face_contact_points_out_of_the_face() {
+        let g = unit_box(Vec3::new(0.2, 0.3, 1.05)).unwrap();
+        assert_eq!(g.normal, Vec3::z());
+        assert!((g.overlap - 0.05).abs() < 1e-12);
+        assert_eq!(g.point, Vec3::new(0.2, 0.3, 1.0));
+    }
+
+    #[test]
+    fn edge_contact_points_away_from_the_edge() {
+        let d = 0.05 / 2f64.sqrt();
+        let g = unit_box(Vec3::new(1.0 + d, 0.0, 1.0 + d)).unwrap();
+        let n = Vec3::new(1.0, 0.0, 1.0).normalize();
+        assert!((g.normal - n).norm() < 1e-12);
+        assert!((g.overlap - 0.05).abs() < 1e-12);
+        assert!((g.point - Vec3::new(1.0, 0.0, 1.0)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn corner_contact_and_separation() {
+        let g = unit_box(Vec3::new(1.05, 1.05, 1.05)).unwrap();
+        assert!((g.normal - Vec3::repeat(1.0).normalize()).norm() < 1e-12);
+        assert!(unit_box(Vec3::new(1.06, 1.06, 1.06)).is_none());
+    }
+
+    #[test]
+    fn centre_inside_is_pushed_out_through_the_nearest_face() {
+        let g = unit_box(Vec3::new(0.5, -0.95, 0.0)).unwrap();
+        assert_eq!(g.normal, -Vec3::y());
+        assert!((g.overlap - 0.15).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rotated_box_turns_the_normal() {
+        let q = Quat::from_axis_angle(&Vec3::z_axis(), std::f64::consts::FRAC_PI_2);
+        let g = sphere_cuboid(
+            &Vec3::new(0.0, 2.05, 0.0),
+            0.1,
+            &Vec3::zeros(),
+            &q,
+            &Vec3::new(2.0, 1.0, 1.0),
+        )
+        .unwrap();
+        assert!((g.normal - Vec3::y()).norm() < 1e-12);
+        assert!((g.overlap - 0.05).abs() < 1e-12);
+    }
+}

@@ -21,3 +21,24 @@ pub fn sphere_sphere(xa: &Vec3, ra: f64, xb: &Vec3, rb: f64) -> Option<ContactGe
         point: xb + d * (rb / reach),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_point_is_weighted_by_radius() {
+        let g = sphere_sphere(
+            &Vec3::new(0.0, 0.0, 0.0),
+            0.2,
+            &Vec3::new(0.25, 0.0, 0.0),
+            0.1,
+        )
+        .unwrap();
+        assert_eq!(g.normal, -Vec3::x());
+        assert!((g.overlap - 0.05).abs() < 1e-15);
+        // x_B + r_B / (r_A + r_B) (x_A - x_B) = 0.25 - 0.25 / 3.
+        assert!((g.point.x - (0.25 - 0.25 / 3.0)).abs() < 1e-15);
+        assert!(sphere_sphere(&Vec3::zeros(), 0.2, &Vec3::new(0.31, 0.0, 0.0), 0.1).is_none());
+    }
+}

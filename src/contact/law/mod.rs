@@ -126,3 +126,46 @@ pub fn evaluate(
         friction_loss,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn walls_mirror_the_particle() {
+        let a = Side {
+            radius: 0.01,
+            mass: 0.011,
+            youngs_modulus: 1e8,
+            poisson_ratio: 0.25,
+        };
+        let flat = PairParams::mix(&a, &Partner::Flat, 0.176, 0.01);
+        let twin = PairParams::mix(&a, &Partner::Sphere(a), 0.176, 0.01);
+        assert_eq!(flat, twin, "a flat wall is the particle's mirror image");
+        let kn = std::f64::consts::PI * 1e8 * 0.01 / 2.0;
+        assert!((flat.kn - kn).abs() < 1e-9 * kn);
+        assert!((flat.ks - kn / 2.5).abs() < 1e-9 * kn);
+        assert!((flat.damping - 2.0 * 0.01 * (0.011 * kn).sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_coulomb_limit_uses_the_elastic_normal_force_only() {
+        let p = PairParams {
+            kn: 1000.0,
+            ks: 400.0,
+            damping: 5.0,
+            friction: 0.5,
+        };
+        let g = ContactGeometry {
+            normal: Vec3::z(),
+            overlap: 1e-3,
+            point: Vec3::zeros(),
+        };
+        let mut h = tangential::History::default();
+        // Approaching fast: the dashpot adds to the normal force but not to the limit.
+        let f = evaluate(&p, &g, &Vec3::new(10.0, 0.0, -1.0), 1e-3, &mut h);
+        assert!((f.force.z - (1.0 + 5.0)).abs() < 1e-12);
+        assert!((f.force.x + 0.5).abs() < 1e-12);
+        assert!((f.damping_loss - 5.0 * 1e-3).abs() < 1e-15);
+    }
+}

@@ -67,3 +67,49 @@ pub fn update(history: &mut History, normal: &Vec3, ds: &Vec3, ks: f64, limit: f
 pub fn energy(history: &History, ks: f64) -> f64 {
     history.force.norm_squared() / (2.0 * ks)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const KS: f64 = 1000.0;
+
+    #[test]
+    fn sticking_stores_the_displacement_and_loses_nothing() {
+        let mut h = History::default();
+        let loss = update(&mut h, &Vec3::z(), &Vec3::new(1e-4, 0.0, 0.0), KS, 1.0);
+        assert_eq!(loss, 0.0);
+        assert_eq!(h.force, Vec3::new(-0.1, 0.0, 0.0));
+    }
+
+    #[test]
+    fn steady_sliding_loses_the_limit_times_the_slip() {
+        let mut h = History {
+            force: Vec3::new(-0.5, 0.0, 0.0),
+        };
+        let ds = Vec3::new(1e-3, 0.0, 0.0);
+        let loss = update(&mut h, &Vec3::z(), &ds, KS, 0.5);
+        assert!((h.force - Vec3::new(-0.5, 0.0, 0.0)).norm() < 1e-15);
+        assert!((loss - 0.5 * 1e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_falling_limit_releases_the_spring_energy_as_loss() {
+        let mut h = History {
+            force: Vec3::new(0.0, 0.4, 0.0),
+        };
+        let loss = update(&mut h, &Vec3::z(), &Vec3::zeros(), KS, 0.3);
+        assert!((h.force.norm() - 0.3).abs() < 1e-15);
+        assert!((loss - (0.16 - 0.09) / (2.0 * KS)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_turned_normal_keeps_the_stored_magnitude() {
+        let mut h = History {
+            force: Vec3::new(0.3, 0.0, 0.1),
+        };
+        update(&mut h, &Vec3::z(), &Vec3::zeros(), KS, 10.0);
+        assert!(h.force.z.abs() < 1e-15);
+        assert!((h.force.norm() - 0.1f64.hypot(0.3)).abs() < 1e-15);
+    }
+}

@@ -10,6 +10,7 @@
 use crate::body::{BodySet, BodyTemplate, SphereSet};
 use crate::math::{from_glam, quat_from_glam, quat_to_glam, to_glam, Quat, Vec3};
 use crate::scenario::WallSpec;
+use parry3d_f64::mass_properties::MassProperties;
 use parry3d_f64::math::Pose;
 use rapier3d_f64::prelude::{
     ColliderBuilder, ColliderSet, RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SharedShape,
@@ -69,25 +70,23 @@ impl RapierModel {
         }
     }
 
-    /// The flat step state read off the Rapier bodies: centre of mass, orientation of the
-    /// principal axes, mass, principal inertia, and each collider ball as a constituent sphere
-    /// with its offset in the principal frame.
+    /// The flat step state: mass, principal inertia and frame, centre of mass and each
+    /// collider ball as a constituent sphere (offset in the principal frame) read off the
+    /// Rapier bodies; pose and motion as the templates gave them to Rapier (which keeps its
+    /// own renormalised copy of the rotation).
     pub fn flat_state(&self, templates: &[BodyTemplate]) -> (BodySet, SphereSet) {
         let mut set = BodySet::with_capacity(templates.len());
         let mut spheres = SphereSet::default();
         for (i, (t, &h)) in templates.iter().zip(&self.handles).enumerate() {
             let rb = &self.bodies[h];
             let mp = rb.mass_properties().local_mprops;
-            let rotation = quat_from_glam(*rb.rotation());
-            let principal = quat_from_glam(mp.principal_inertia_local_frame);
+            let (principal, inertia) = principal_frame(&mp);
             let com_local = from_glam(mp.local_com);
-            let orientation = rotation * principal;
-            let inertia = from_glam(mp.principal_inertia());
             set.push(
-                from_glam(rb.translation()) + rotation * com_local,
-                from_glam(rb.linvel()),
-                orientation,
-                from_glam(rb.angvel()),
+                t.position + t.orientation * com_local,
+                t.velocity,
+                t.orientation * principal,
+                t.angular_velocity,
                 mp.mass(),
                 inertia,
             );
@@ -107,6 +106,7 @@ impl RapierModel {
                 }
             }
         }
+        spheres.update_positions(&set);
         (set, spheres)
     }
 
@@ -115,7 +115,7 @@ impl RapierModel {
         for (i, &h) in self.handles.iter().enumerate() {
             let rb = &mut self.bodies[h];
             let mp = rb.mass_properties().local_mprops;
-            let principal = quat_from_glam(mp.principal_inertia_local_frame);
+            let (principal, _) = principal_frame(&mp);
             let rotation: Quat = state.orientation[i] * principal.inverse();
             let origin = state.position[i] - rotation * from_glam(mp.local_com);
             rb.set_position(
@@ -126,6 +126,28 @@ impl RapierModel {
             rb.set_angvel(to_glam(&state.angular_velocity[i]), false);
         }
     }
+}
+
+/// The principal frame (body frame to principal frame) and moments of Rapier's mass
+/// properties. When the principal axes are the body's own axes up to order and sign, as for
+/// every sphere and clump built here, the frame is the identity and the moments are taken in
+/// body-axis order, so that the two engines describe a body the same way.
+fn principal_frame(mp: &MassProperties) -> (Quat, Vec3) {
+    let frame = quat_from_glam(mp.principal_inertia_local_frame);
+    let moments = from_glam(mp.principal_inertia());
+    let m = frame.to_rotation_matrix().into_inner();
+    let axis_aligned = m
+        .iter()
+        .all(|&c| c.abs() < 1e-12 || (c.abs() - 1.0).abs() < 1e-12);
+    if !axis_aligned {
+        return (frame, moments);
+    }
+    let along = |i: usize| {
+        (0..3)
+            .find(|&j| m[(i, j)].abs() > 0.5)
+            .expect("a permutation")
+    };
+    (Quat::identity(), Vec3::from_fn(|i, _| moments[along(i)]))
 }
 
 /// The fixed Rapier collider of a wall.

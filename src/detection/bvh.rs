@@ -1,0 +1,75 @@
+//! Candidate search with parry's `Bvh` trees of skin-inflated bounds (the Rapier engine).
+//! Rapier's own narrow phase is not used (STACK.md: 3.6 us against 0.65 us per
+//! particle-step).
+
+use super::{near_pair, near_wall, plane_pairs, Candidates};
+use crate::body::SphereSet;
+use crate::geometry::Wall;
+use crate::math::{to_glam, Vec3};
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
+
+/// parry BVH search.
+#[derive(Default)]
+pub struct BvhSearch {
+    workspace: BvhWorkspace,
+}
+
+impl BvhSearch {
+    /// The candidates at the current positions: trees of bounds inflated by half the skin
+    /// propose, the gap decides.
+    pub fn find(
+        &mut self,
+        spheres: &SphereSet,
+        walls: &[Wall],
+        present: &[bool],
+        skin: f64,
+    ) -> Candidates {
+        let half_skin = 0.5 * skin;
+        let bounds: Vec<Aabb> = spheres
+            .position
+            .iter()
+            .zip(&spheres.radius)
+            .map(|(x, &r)| inflated(x, x, r + half_skin))
+            .collect();
+        let mut out = Candidates::default();
+        let tree = Bvh::from_leaves(BvhBuildStrategy::Binned, &bounds);
+        tree.traverse_bvtt_single_tree::<false>(&mut self.workspace, &mut |a, b| {
+            if near_pair(spheres, a as usize, b as usize, skin) {
+                out.sphere_pairs.push((a.min(b), a.max(b)));
+            }
+        });
+
+        plane_pairs(spheres, walls, present, skin, &mut out.wall_pairs);
+        let bounded: Vec<(u32, Aabb)> = walls
+            .iter()
+            .enumerate()
+            .filter(|(w, _)| present[*w])
+            .filter_map(|(w, wall)| {
+                wall.bounds()
+                    .map(|(lo, hi)| (w as u32, inflated(&lo, &hi, half_skin)))
+            })
+            .collect();
+        if !bounded.is_empty() {
+            // Leaves numbered 0.. (parry's `from_iter` assumes so for trees of one or two).
+            let leaves: Vec<Aabb> = bounded.iter().map(|(_, b)| *b).collect();
+            let wall_tree = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
+            for (s, b) in bounds.iter().enumerate() {
+                out.wall_pairs.extend(
+                    wall_tree
+                        .intersect_aabb(b)
+                        .map(|leaf| bounded[leaf as usize].0)
+                        .filter(|&w| near_wall(spheres, s, &walls[w as usize], skin))
+                        .map(|w| (s as u32, w)),
+                );
+            }
+        }
+        out
+    }
+}
+
+/// The bounds from `lo - margin` to `hi + margin`.
+fn inflated(lo: &Vec3, hi: &Vec3, margin: f64) -> Aabb {
+    let m = Vec3::repeat(margin);
+    Aabb::new(to_glam(&(lo - m)), to_glam(&(hi + m)))
+}

@@ -1,0 +1,115 @@
+//! Candidate search with slitflow's own uniform grid of cells (the custom core engine): no
+//! parry, no Rapier. Spheres are sorted by cell; each looks at its own and the 26
+//! neighbouring cells. Bounded walls are entered in every cell their bounds reach.
+
+use super::{near_pair, near_wall, plane_pairs, Candidates};
+use crate::body::SphereSet;
+use crate::geometry::Wall;
+use crate::math::Vec3;
+
+/// Cells per axis are packed in 21 bits; coordinates are clamped to this range (a sphere so
+/// far away only shares a cell with other strays, and the gap still decides).
+const HALF_RANGE: i64 = 1 << 20;
+/// A wall whose bounds cover more cells than this is tested against every sphere instead.
+const MAX_WALL_CELLS: i64 = 1 << 20;
+
+/// Uniform cell-grid search.
+#[derive(Debug, Default)]
+pub struct GridSearch {
+    cells: Vec<(u64, u32)>,
+    wall_cells: Vec<(u64, u32)>,
+}
+
+impl GridSearch {
+    /// The candidates at the current positions, with cells as wide as the largest sphere
+    /// diameter plus the skin.
+    pub fn find(
+        &mut self,
+        spheres: &SphereSet,
+        walls: &[Wall],
+        present: &[bool],
+        skin: f64,
+    ) -> Candidates {
+        let r_max = spheres.radius.iter().copied().fold(0.0, f64::max);
+        let h = 2.0 * r_max + skin;
+        let cell =
+            |x: &Vec3| x.map(|c| ((c / h).floor() as i64).clamp(-HALF_RANGE, HALF_RANGE - 1));
+        self.cells.clear();
+        self.cells.extend(
+            spheres
+                .position
+                .iter()
+                .enumerate()
+                .map(|(s, x)| (key(&cell(x)), s as u32)),
+        );
+        self.cells.sort_unstable();
+
+        let mut out = Candidates::default();
+        for (s, x) in spheres.position.iter().enumerate() {
+            let c = cell(x);
+            for d in neighbourhood() {
+                for &(_, t) in run_of(&self.cells, key(&(c + d))) {
+                    if (t as usize) > s && near_pair(spheres, s, t as usize, skin) {
+                        out.sphere_pairs.push((s as u32, t));
+                    }
+                }
+            }
+        }
+
+        plane_pairs(spheres, walls, present, skin, &mut out.wall_pairs);
+        self.wall_cells.clear();
+        let reach = Vec3::repeat(r_max + skin);
+        for (w, wall) in walls.iter().enumerate() {
+            let Some((lo, hi)) = wall.bounds().filter(|_| present[w]) else {
+                continue;
+            };
+            let (a, b) = (cell(&(lo - reach)), cell(&(hi + reach)));
+            let span = b - a + nalgebra::Vector3::repeat(1);
+            if span.x * span.y * span.z > MAX_WALL_CELLS {
+                out.wall_pairs.extend(
+                    (0..spheres.len())
+                        .filter(|&s| near_wall(spheres, s, wall, skin))
+                        .map(|s| (s as u32, w as u32)),
+                );
+                continue;
+            }
+            for i in a.x..=b.x {
+                for j in a.y..=b.y {
+                    for k in a.z..=b.z {
+                        self.wall_cells
+                            .push((key(&nalgebra::Vector3::new(i, j, k)), w as u32));
+                    }
+                }
+            }
+        }
+        self.wall_cells.sort_unstable();
+        if !self.wall_cells.is_empty() {
+            for (s, x) in spheres.position.iter().enumerate() {
+                for &(_, w) in run_of(&self.wall_cells, key(&cell(x))) {
+                    if near_wall(spheres, s, &walls[w as usize], skin) {
+                        out.wall_pairs.push((s as u32, w));
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The 27 cell offsets of a cell's neighbourhood, itself included.
+fn neighbourhood() -> impl Iterator<Item = nalgebra::Vector3<i64>> {
+    (0..27).map(|n| nalgebra::Vector3::new(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1))
+}
+
+/// The entries of `sorted` whose cell key is `k`.
+fn run_of(sorted: &[(u64, u32)], k: u64) -> &[(u64, u32)] {
+    let start = sorted.partition_point(|e| e.0 < k);
+    let end = start + sorted[start..].partition_point(|e| e.0 == k);
+    &sorted[start..end]
+}
+
+/// Packs clamped cell coordinates into one sortable key (21 bits per axis).
+fn key(c: &nalgebra::Vector3<i64>) -> u64 {
+    let f = |v: i64| (v.clamp(-HALF_RANGE, HALF_RANGE - 1) + HALF_RANGE) as u64;
+    (f(c.x) << 42) | (f(c.y) << 21) | f(c.z)
+}

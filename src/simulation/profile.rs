@@ -1,0 +1,46 @@
+//! Wall-clock time spent in each stage of the step (`--profile`).
+
+use std::fmt;
+use std::time::{Duration, Instant};
+
+/// Accumulated wall-clock time per stage.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StageTimes {
+    /// Stage 1: staleness check and candidate-list rebuilds.
+    pub detect: Duration,
+    /// Stage 2: contact forces and their gathering onto bodies.
+    pub forces: Duration,
+    /// Stage 3: energy samples.
+    pub measure: Duration,
+    /// Stage 4: integration and sphere placement.
+    pub integrate: Duration,
+}
+
+impl StageTimes {
+    /// Adds the time since `start` to `stage` and returns now.
+    pub fn lap(stage: &mut Duration, start: Instant) -> Instant {
+        let now = Instant::now();
+        *stage += now - start;
+        now
+    }
+
+    fn total(&self) -> Duration {
+        self.detect + self.forces + self.measure + self.integrate
+    }
+}
+
+impl fmt::Display for StageTimes {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let total = self.total().as_secs_f64().max(1e-12);
+        for (name, d) in [
+            ("detect", self.detect),
+            ("forces", self.forces),
+            ("measure", self.measure),
+            ("integrate", self.integrate),
+        ] {
+            let s = d.as_secs_f64();
+            writeln!(f, "  {name:<10} {s:9.3} s  {:5.1} %", 100.0 * s / total)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,246 @@
+//! The command line from the outside: exit codes, outputs and messages.
+
+use std::path::Path;
+use std::process::Command;
+
+fn slitflow(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_slitflow"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("slitflow-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The default scenario shortened to `duration` s, written to a file in `dir`.
+fn short_scenario(dir: &Path, duration: &str) -> String {
+    let text = slitflow::scenario::DEFAULT_SCENARIO
+        .replace("duration = 1.5", &format!("duration = {duration}"));
+    let path = dir.join("short.toml");
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+#[test]
+fn run_writes_a_summary_with_provenance_and_energy() {
+    let dir = temp("run");
+    let scenario = short_scenario(&dir, "0.02");
+    let out = dir.join("out");
+    let o = slitflow(&["run", &scenario, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "provenance",
+        "steps",
+        "sim_time_s",
+        "bodies",
+        "energy",
+        "wall_time_s",
+        "particle_steps_per_second",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks `{key}`");
+    }
+    for key in [
+        "potential",
+        "kinetic",
+        "elastic",
+        "damping_pp",
+        "damping_pc",
+        "friction_pp",
+        "friction_pc",
+        "closure_error",
+    ] {
+        assert!(summary["energy"][key].is_f64(), "energy lacks `{key}`");
+    }
+    let p = &summary["provenance"];
+    assert_eq!(p["slitflow_version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(p["seed"], 7);
+    assert_eq!(p["scenario"]["simulation"]["duration"], 0.02);
+    assert_eq!(
+        p["scenario"]["detection"]["skin"], 0.003,
+        "defaults are written out"
+    );
+    assert_eq!(summary["steps"], 2000);
+    assert_eq!(summary["bodies"], 672);
+    let csv = std::fs::read_to_string(out.join("energy.csv")).unwrap();
+    assert!(csv.starts_with("# slitflow"));
+    assert_eq!(csv.lines().filter(|l| !l.starts_with('#')).count(), 1 + 3);
+    let bodies = std::fs::read_to_string(out.join("bodies.csv")).unwrap();
+    assert_eq!(
+        bodies.lines().filter(|l| !l.starts_with('#')).count(),
+        1 + 672
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn check_prints_the_scenario_with_defaults() {
+    let dir = temp("check");
+    let scenario = short_scenario(&dir, "0.02");
+    let o = slitflow(&["check", &scenario]);
+    assert!(o.status.success());
+    let printed = String::from_utf8(o.stdout).unwrap();
+    let reparsed = slitflow::scenario::parse_str(&printed, "printed").unwrap();
+    assert_eq!(reparsed.detection.skin, 0.003);
+    assert!(printed.contains("max_dt_over_tc"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("dt / t_c"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_scenario_exits_with_2_and_names_the_field() {
+    let dir = temp("bad");
+    let path = dir.join("bad.toml");
+    std::fs::write(
+        &path,
+        slitflow::scenario::DEFAULT_SCENARIO.replace("dt = 1e-5", "dt = -1.0"),
+    )
+    .unwrap();
+    let o = slitflow(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        dir.join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("bad.toml") && err.contains("simulation.dt"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_time_step_above_a_fifth_of_the_contact_is_refused() {
+    let dir = temp("dt");
+    let path = dir.join("dt.toml");
+    std::fs::write(
+        &path,
+        slitflow::scenario::DEFAULT_SCENARIO.replace("dt = 1e-5", "dt = 5e-5"),
+    )
+    .unwrap();
+    let o = slitflow(&["check", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("allow_large_dt") && err.contains("t_c"),
+        "{err}"
+    );
+    let allowed = slitflow::scenario::DEFAULT_SCENARIO
+        .replace("dt = 1e-5", "dt = 5e-5")
+        .replace("seed = 7", "seed = 7\nallow_large_dt = true");
+    std::fs::write(&path, allowed).unwrap();
+    assert!(slitflow(&["check", path.to_str().unwrap()])
+        .status
+        .success());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bench_prints_json() {
+    let dir = temp("bench");
+    let scenario = short_scenario(&dir, "0.02");
+    let text = std::fs::read_to_string(&scenario)
+        .unwrap()
+        .replace("remove_at = 0.4", "remove_at = 0.15");
+    std::fs::write(&scenario, text).unwrap();
+    let o = slitflow(&["bench", "--json", "--steps", "200", "--scenario", &scenario]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(r["particle_steps_per_second"].as_f64().unwrap() > 0.0);
+    assert_eq!(r["threads"], 1);
+    assert_eq!(r["steps"], 200);
+    assert_eq!(r["settle_steps"], 15000);
+    assert!(r["contacts"].as_u64().unwrap() > 0);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Runs `scenario` into `out` with extra arguments.
+fn run_into(scenario: &str, out: &Path, extra: &[&str]) {
+    let mut args = vec!["run", scenario, "--out", out.to_str().unwrap(), "--quiet"];
+    args.extend_from_slice(extra);
+    let o = slitflow(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn compare_accepts_the_two_engines_and_refuses_another_assembly() {
+    let dir = temp("compare");
+    let scenario = short_scenario(&dir, "0.05");
+    let (a, b, c) = (dir.join("a"), dir.join("b"), dir.join("c"));
+    run_into(&scenario, &a, &[]);
+    run_into(&scenario, &b, &["--engine", "core"]);
+    let core: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(b.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        core["provenance"]["scenario"]["simulation"]["engine"],
+        "core"
+    );
+    let o = slitflow(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{table}");
+    assert!(
+        table.contains("energy.potential") && table.contains("agrees"),
+        "{table}"
+    );
+
+    let other = std::fs::read_to_string(&scenario)
+        .unwrap()
+        .replace("seed = 7", "seed = 8");
+    let other_path = dir.join("other.toml");
+    std::fs::write(&other_path, other).unwrap();
+    run_into(other_path.to_str().unwrap(), &c, &[]);
+    let o = slitflow(&["compare", a.to_str().unwrap(), c.to_str().unwrap()]);
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{table}");
+    assert!(
+        table.contains("total_mass_kg") && table.contains("DIFFERS"),
+        "{table}"
+    );
+
+    // A series quantity, with a table given on the command line.
+    let tolerances = dir.join("tol.toml");
+    std::fs::write(
+        &tolerances,
+        "[[quantities]]\nquantity = \"series.potential_j\"\nkind = \"absolute\"\ntolerance = 1e-9\n",
+    )
+    .unwrap();
+    let args = |x: &Path| {
+        [
+            "compare",
+            a.to_str().unwrap(),
+            x.to_str().unwrap(),
+            "--tolerances",
+            tolerances.to_str().unwrap(),
+        ]
+        .map(str::to_owned)
+    };
+    assert_eq!(
+        slitflow(&args(&b).each_ref().map(String::as_str))
+            .status
+            .code(),
+        Some(0)
+    );
+    assert_eq!(
+        slitflow(&args(&c).each_ref().map(String::as_str))
+            .status
+            .code(),
+        Some(1)
+    );
+
+    let o = slitflow(&[
+        "compare",
+        a.to_str().unwrap(),
+        dir.join("missing").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("summary.json"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,125 @@
+//! Shared helpers of the integration tests.
+#![allow(dead_code)]
+
+use slitflow::scenario::{parse_str, Scenario};
+
+/// Materials of the paper (Table 1) and a pair table: `grain` against itself with friction
+/// `mu_pp` and damping `beta`, against `wall` with `mu_pw` and the same damping.
+pub fn paper_materials(mu_pp: f64, mu_pw: f64, beta: f64) -> String {
+    format!(
+        r#"
+[[materials]]
+name = "grain"
+youngs_modulus = 1e8
+poisson_ratio = 0.25
+density = 2650
+
+[[materials]]
+name = "wall"
+youngs_modulus = 1e8
+poisson_ratio = 0.25
+density = 2650
+
+[[interactions]]
+materials = ["grain", "grain"]
+friction = {mu_pp}
+damping = {beta}
+
+[[interactions]]
+materials = ["grain", "wall"]
+friction = {mu_pw}
+damping = {beta}
+"#
+    )
+}
+
+/// Planes bounding the box [0, size] (open at the top), made of `wall`.
+pub fn box_walls(size: [f64; 3]) -> String {
+    let [x, y, _] = size;
+    format!(
+        r#"
+[[walls]]
+shape = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+material = "wall"
+
+[[walls]]
+shape = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [1.0, 0.0, 0.0]
+material = "wall"
+
+[[walls]]
+shape = "plane"
+point = [{x}, 0.0, 0.0]
+normal = [-1.0, 0.0, 0.0]
+material = "wall"
+
+[[walls]]
+shape = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+material = "wall"
+
+[[walls]]
+shape = "plane"
+point = [0.0, {y}, 0.0]
+normal = [0.0, -1.0, 0.0]
+material = "wall"
+"#
+    )
+}
+
+/// A scenario of one body (`body`, a `[[bodies]]` entry's fields) without gravity or walls,
+/// with the paper's materials.
+pub fn single_body(body: &str) -> Scenario {
+    scenario(&format!(
+        "[simulation]\ndt = 1e-5\nduration = 0.1\ngravity = [0.0, 0.0, 0.0]\n{}\n[[bodies]]\n{body}\nmaterial = \"grain\"\n",
+        paper_materials(0.577, 0.0, 0.01)
+    ))
+}
+
+/// 2000 bodies on a lattice 0.31 m x 0.31 m x 0.62 m in the box [0, `length`] x [0, 0.31],
+/// held by a gate at x = 0.31 m that goes at 0.15 s (none when `length` is 0.31 m), run for
+/// `duration` s.
+pub fn column(length: f64, duration: f64) -> String {
+    let gate = if length > 0.31 {
+        "[[walls]]\nshape = \"plane\"\npoint = [0.31, 0.0, 0.0]\nnormal = [-1.0, 0.0, 0.0]\n\
+         material = \"wall\"\nremove_at = 0.15\n"
+    } else {
+        ""
+    };
+    format!(
+        r#"
+[simulation]
+dt = 1e-5
+duration = {duration}
+seed = 11
+
+[output]
+interval = 0.005
+
+[[lattices]]
+origin = [0.0155, 0.0155, 0.0155]
+count = [10, 10, 20]
+spacing = 0.031
+diameter = [0.02, 0.03]
+jitter = [0.0004, 0.0004, 0.0]
+alphas = [1.0, 1.5]
+material = "grain"
+{gate}{walls}{materials}"#,
+        walls = box_walls([length, 0.31, 1.0]),
+        materials = paper_materials(0.577, 0.577, 0.01)
+    )
+}
+
+/// Parses a scenario written in a test, failing the test with the error.
+pub fn scenario(text: &str) -> Scenario {
+    parse_str(text, "<test>").unwrap_or_else(|e| panic!("test scenario is invalid: {e}"))
+}
+
+/// Relative difference |a - b| / |b|.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}

@@ -1,0 +1,124 @@
+//! Bad scenario input gives a clear error naming the file, the field path and the reason
+//! (engine issue: one test per kind of bad input).
+
+use slitflow::scenario::{parse_str, ScenarioError, DEFAULT_SCENARIO};
+
+/// The default scenario with `from` replaced by `to`, parsed; it must fail.
+fn error(from: &str, to: &str) -> ScenarioError {
+    assert!(
+        DEFAULT_SCENARIO.contains(from),
+        "the default scenario has no `{from}`"
+    );
+    let text = DEFAULT_SCENARIO.replacen(from, to, 1);
+    parse_str(&text, "bad.toml").expect_err("the scenario should be refused")
+}
+
+fn assert_error(e: &ScenarioError, field: &str, reason_part: &str) {
+    assert_eq!(e.file, "bad.toml");
+    assert_eq!(e.field, field, "{e}");
+    assert!(
+        e.reason.contains(reason_part),
+        "reason `{}` lacks `{reason_part}`",
+        e.reason
+    );
+    let shown = e.to_string();
+    assert!(
+        shown.contains("bad.toml") && shown.contains(field),
+        "{shown}"
+    );
+}
+
+#[test]
+fn the_default_scenario_is_valid() {
+    parse_str(DEFAULT_SCENARIO, "default").unwrap();
+}
+
+#[test]
+fn missing_field_is_named() {
+    let e = error("dt = 1e-5", "");
+    assert_error(&e, "simulation.dt", "missing field");
+}
+
+#[test]
+fn unknown_field_is_named() {
+    let e = error("seed = 7", "seed = 7\nsead = 8");
+    assert_error(&e, "simulation.sead", "unknown field");
+}
+
+#[test]
+fn unknown_field_in_a_wall_is_named() {
+    let e = error("remove_at = 0.4", "remove_at = 0.4\ncolour = 3");
+    assert!(e.field.starts_with("walls[4]"), "{e}");
+    assert!(e.reason.contains("unknown field"), "{e}");
+}
+
+#[test]
+fn negative_radius_is_refused() {
+    let text = format!(
+        "{DEFAULT_SCENARIO}\n[[bodies]]\nradius = -0.01\nposition = [1.0, 0.1, 0.1]\nmaterial = \"grain\"\n"
+    );
+    let e = parse_str(&text, "bad.toml").unwrap_err();
+    assert_error(&e, "bodies[0].radius", "must be positive");
+}
+
+#[test]
+fn zero_time_step_is_refused() {
+    assert_error(
+        &error("dt = 1e-5", "dt = 0.0"),
+        "simulation.dt",
+        "must be positive",
+    );
+}
+
+#[test]
+fn negative_time_step_is_refused() {
+    assert_error(
+        &error("dt = 1e-5", "dt = -1e-5"),
+        "simulation.dt",
+        "must be positive",
+    );
+}
+
+#[test]
+fn alpha_below_one_is_refused() {
+    let e = error("alphas = [1.0, 1.5, 2.0]", "alphas = [1.0, 0.8]");
+    assert_error(&e, "lattices[0].alphas[1]", "alpha must lie in [1, 2]");
+}
+
+#[test]
+fn unknown_material_is_refused() {
+    let e = error("material = \"channel\"", "material = \"gravel\"");
+    assert_error(&e, "walls[0].material", "unknown material `gravel`");
+}
+
+#[test]
+fn wrong_type_is_named() {
+    let e = error("duration = 1.5", "duration = \"long\"");
+    assert_eq!(e.field, "simulation.duration", "{e}");
+}
+
+#[test]
+fn missing_pair_coefficients_are_refused() {
+    let e = error(
+        "materials = [\"grain\", \"channel\"]",
+        "materials = [\"channel\", \"channel\"]",
+    );
+    assert_error(
+        &e,
+        "interactions",
+        "no [[interactions]] entry for materials `grain` and `channel`",
+    );
+}
+
+#[test]
+fn a_scenario_without_bodies_is_refused() {
+    let e = error("count = [6, 8, 14]", "count = [6, 0, 14]");
+    assert_error(&e, "lattices[0].count[1]", "at least 1");
+}
+
+#[test]
+fn malformed_toml_is_refused_with_the_file_name() {
+    let e = parse_str("[simulation\ndt = 1", "bad.toml").unwrap_err();
+    assert_eq!(e.file, "bad.toml");
+    assert!(e.field.is_empty());
+}
