@@ -40,7 +40,9 @@ pub fn prepare(scenario: &Scenario) -> Result<(Simulation, ContactTime), Error> 
     Ok((sim, contact))
 }
 
-/// Runs `scenario` (read from `source`) for its duration.
+/// Runs `scenario` (read from `source`) for its duration. A run that goes unstable stops
+/// there, still writes its outputs (the summary's `stop_reason` says why, `bodies.csv` holds
+/// the state at that step) and returns the error.
 pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<RunOutcome, Error> {
     let (mut sim, contact) = prepare(scenario)?;
     eprintln!(
@@ -57,11 +59,15 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
     let mut series = TimeSeries::default();
     let start = Instant::now();
     let mut bar: Option<ProgressBar> = None;
+    let mut failure = None;
     for n in 0..steps {
         if n % every == 0 {
             series.rows.push(sim.sample());
         }
-        sim.advance()?;
+        if let Err(e) = sim.advance() {
+            failure = Some(e);
+            break;
+        }
         if options.progress && n % 200 == 0 {
             update_progress(&mut bar, start, n, steps, sim.time());
         }
@@ -82,7 +88,10 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
     let provenance = Provenance::new(scenario, source);
     let summary = Summary {
         provenance,
-        steps,
+        stop_reason: failure
+            .as_ref()
+            .map_or_else(|| "completed".to_owned(), |e| e.to_string()),
+        steps: sim.step,
         sim_time_s: sim.time(),
         bodies: sim.bodies.len(),
         spheres: sim.spheres.len(),
@@ -95,10 +104,13 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
         candidate_pairs: sim.sphere_contacts.len() + sim.wall_contacts.len(),
         neighbour_rebuilds: sim.rebuilds(),
         wall_time_s: wall,
-        particle_steps_per_second: sim.bodies.len() as f64 * steps as f64 / wall.max(1e-9),
+        particle_steps_per_second: sim.bodies.len() as f64 * sim.step as f64 / wall.max(1e-9),
     };
     if let Some(dir) = &options.out_dir {
         write_outputs(dir, &summary, &series, &mut sim)?;
+    }
+    if let Some(e) = failure {
+        return Err(e);
     }
     Ok(RunOutcome {
         summary,

@@ -244,3 +244,65 @@ fn compare_accepts_the_two_engines_and_refuses_another_assembly() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("summary.json"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A scenario of two spheres (no gravity) with the second's `x` and `velocity`.
+fn two_spheres(dir: &Path, x: f64, velocity: f64) -> String {
+    let text = format!(
+        "[simulation]\ndt = 1e-5\nduration = 0.01\ngravity = [0.0, 0.0, 0.0]\n\
+         [[materials]]\nname = \"grain\"\nyoungs_modulus = 1e8\npoisson_ratio = 0.25\ndensity = 2650\n\
+         [[interactions]]\nmaterials = [\"grain\", \"grain\"]\nfriction = 0.5\ndamping = 0.01\n\
+         [[bodies]]\nradius = 0.01\nposition = [0.0, 0.0, 0.0]\nmaterial = \"grain\"\n\
+         [[bodies]]\nradius = 0.01\nposition = [{x}, 0.0, 0.0]\nvelocity = [{velocity}, 0.0, 0.0]\nmaterial = \"grain\"\n"
+    );
+    let path = dir.join("two.toml");
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+#[test]
+fn an_overlap_too_deep_stops_the_run_and_keeps_its_outputs() {
+    let dir = temp("overlap");
+    let out = dir.join("out");
+    let o = slitflow(&[
+        "run",
+        &two_spheres(&dir, 0.008, 0.0),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("step 0") && err.contains("body 0") && err.contains("body 1"),
+        "{err}"
+    );
+    assert!(err.contains("guards.max_overlap"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["stop_reason"].as_str().unwrap().contains("overlap"));
+    assert!(out.join("bodies.csv").exists() && out.join("energy.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_body_too_fast_stops_the_run() {
+    let dir = temp("speed");
+    let out = dir.join("out");
+    let o = slitflow(&[
+        "run",
+        &two_spheres(&dir, 0.5, 250.0),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("step 1") && err.contains("body 1") && err.contains("max_speed"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["steps"], 1);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -6,6 +6,7 @@ use super::{near_pair, near_wall, plane_pairs, Candidates};
 use crate::body::SphereSet;
 use crate::geometry::Wall;
 use crate::math::Vec3;
+use std::collections::HashMap;
 
 /// Cells per axis are packed in 21 bits; coordinates are clamped to this range (a sphere so
 /// far away only shares a cell with other strays, and the gap still decides).
@@ -43,12 +44,16 @@ impl GridSearch {
                 .map(|(s, x)| (key(&cell(x)), s as u32)),
         );
         self.cells.sort_unstable();
+        let sphere_runs = runs(&self.cells);
 
         let mut out = Candidates::default();
         for (s, x) in spheres.position.iter().enumerate() {
             let c = cell(x);
             for d in neighbourhood() {
-                for &(_, t) in run_of(&self.cells, key(&(c + d))) {
+                let Some(&(start, end)) = sphere_runs.get(&key(&(c + d))) else {
+                    continue;
+                };
+                for &(_, t) in &self.cells[start..end] {
                     if (t as usize) > s && near_pair(spheres, s, t as usize, skin) {
                         out.sphere_pairs.push((s as u32, t));
                     }
@@ -84,8 +89,12 @@ impl GridSearch {
         }
         self.wall_cells.sort_unstable();
         if !self.wall_cells.is_empty() {
+            let wall_runs = runs(&self.wall_cells);
             for (s, x) in spheres.position.iter().enumerate() {
-                for &(_, w) in run_of(&self.wall_cells, key(&cell(x))) {
+                let Some(&(start, end)) = wall_runs.get(&key(&cell(x))) else {
+                    continue;
+                };
+                for &(_, w) in &self.wall_cells[start..end] {
                     if near_wall(spheres, s, &walls[w as usize], skin) {
                         out.wall_pairs.push((s as u32, w));
                     }
@@ -101,11 +110,17 @@ fn neighbourhood() -> impl Iterator<Item = nalgebra::Vector3<i64>> {
     (0..27).map(|n| nalgebra::Vector3::new(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1))
 }
 
-/// The entries of `sorted` whose cell key is `k`.
-fn run_of(sorted: &[(u64, u32)], k: u64) -> &[(u64, u32)] {
-    let start = sorted.partition_point(|e| e.0 < k);
-    let end = start + sorted[start..].partition_point(|e| e.0 == k);
-    &sorted[start..end]
+/// Where each cell's entries lie in `sorted` (start, end), by cell key.
+fn runs(sorted: &[(u64, u32)]) -> HashMap<u64, (usize, usize)> {
+    let mut runs = HashMap::with_capacity(sorted.len());
+    let mut start = 0;
+    for (i, e) in sorted.iter().enumerate() {
+        if i + 1 == sorted.len() || sorted[i + 1].0 != e.0 {
+            runs.insert(e.0, (start, i + 1));
+            start = i + 1;
+        }
+    }
+    runs
 }
 
 /// Packs clamped cell coordinates into one sortable key (21 bits per axis).

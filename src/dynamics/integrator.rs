@@ -10,8 +10,14 @@ use rayon::prelude::*;
 /// Advances every body by `dt` s under its accumulated force and torque and `gravity`
 /// (m/s^2): v += (F / m + g) dt, x += v dt (paper Eq. 1); L += M dt, then the orientation
 /// turns by the torque-free motion of the full inertia tensor over dt (paper Eq. 2).
-/// Returns the first body whose new state is not finite, if any.
-pub fn integrate(bodies: &mut BodySet, gravity: &Vec3, dt: f64) -> Option<usize> {
+/// Returns the first body whose new state is not finite or whose speed exceeds `max_speed`
+/// (m/s), with its speed (not finite for the former).
+pub fn integrate(
+    bodies: &mut BodySet,
+    gravity: &Vec3,
+    max_speed: f64,
+    dt: f64,
+) -> Option<(usize, f64)> {
     let BodySet {
         position,
         velocity,
@@ -41,11 +47,16 @@ pub fn integrate(bodies: &mut BodySet, gravity: &Vec3, dt: f64) -> Option<usize>
                 x[j] += v[j] * dt;
                 l[j] += torque[i] * dt;
                 w[j] = free_rotation(&mut q[j], &l[j], &inertia[i], symmetry_axis[i], dt);
-                if first_bad.is_none() && !(x[j].sum() + v[j].sum() + w[j].sum()).is_finite() {
-                    first_bad = Some(i);
+                if first_bad.is_none() {
+                    let speed = v[j].norm();
+                    if !(x[j].sum() + speed + w[j].sum()).is_finite() {
+                        first_bad = Some((i, f64::NAN));
+                    } else if speed > max_speed {
+                        first_bad = Some((i, speed));
+                    }
                 }
             }
             first_bad
         })
-        .min()
+        .min_by_key(|&(i, _)| i)
 }

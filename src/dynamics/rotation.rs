@@ -24,15 +24,18 @@ pub fn free_rotation(
     let axial = inertia[axis];
     let transverse = 0.5 * (inertia.sum() - axial);
     let precession = momentum / transverse;
-    let mut e = Vec3::zeros();
-    e[axis] = 1.0;
-    let spin = (1.0 / axial - 1.0 / transverse) * momentum.dot(&(*orientation * e));
     if precession != Vec3::zeros() {
         *orientation = turn(&(precession * dt)) * *orientation;
     }
-    if spin != 0.0 {
-        *orientation *= turn(&(e * (spin * dt)));
+    if (axial - transverse).abs() <= 1e-12 * axial {
+        orientation.renormalize_fast();
+        return precession;
     }
+    let mut e = Vec3::zeros();
+    e[axis] = 1.0;
+    // L . e is a constant of the motion: the turn about L above leaves it unchanged.
+    let spin = (1.0 / axial - 1.0 / transverse) * momentum.dot(&(*orientation * e));
+    *orientation *= turn(&(e * (spin * dt)));
     orientation.renormalize_fast();
     precession + (*orientation * e) * spin
 }

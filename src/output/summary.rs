@@ -50,6 +50,8 @@ impl EnergyFractions {
 pub struct Summary {
     /// Where the run came from.
     pub provenance: Provenance,
+    /// `completed`, or why the run stopped early.
+    pub stop_reason: String,
     /// Steps taken.
     pub steps: u64,
     /// Simulated time, s.

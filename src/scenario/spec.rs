@@ -18,6 +18,9 @@ pub struct Scenario {
     /// Time series and summaries.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Limits past which a run is unstable and stops.
+    #[serde(default)]
+    pub guards: GuardSpec,
     /// Materials, referenced by name from bodies and walls.
     pub materials: Vec<MaterialSpec>,
     /// Pair coefficients (friction, damping) for every pair of materials that can touch.
@@ -120,6 +123,29 @@ impl Default for OutputSpec {
     fn default() -> Self {
         Self {
             interval: default_output_interval(),
+        }
+    }
+}
+
+/// Instability guards: a run stops at the first step that breaks one, naming the body and
+/// the step, and writes what it has so far.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuardSpec {
+    /// Largest overlap of a contact as a fraction of its smaller radius (0.5 by default; the
+    /// paper's contacts stay near 1e-3).
+    #[serde(default = "default_max_overlap")]
+    pub max_overlap: f64,
+    /// Largest speed of a body, m/s (100 by default: a fall of 500 m).
+    #[serde(default = "default_max_speed")]
+    pub max_speed: f64,
+}
+
+impl Default for GuardSpec {
+    fn default() -> Self {
+        Self {
+            max_overlap: default_max_overlap(),
+            max_speed: default_max_speed(),
         }
     }
 }
@@ -294,6 +320,14 @@ fn default_max_dt_over_tc() -> f64 {
 
 fn default_skin() -> f64 {
     0.003
+}
+
+fn default_max_overlap() -> f64 {
+    0.5
+}
+
+fn default_max_speed() -> f64 {
+    100.0
 }
 
 fn default_output_interval() -> f64 {

@@ -15,6 +15,8 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     v.positive(s.detection.skin, "detection.skin")?;
     v.finite(s.energy.datum, "energy.datum")?;
     v.positive(s.output.interval, "output.interval")?;
+    v.positive(s.guards.max_overlap, "guards.max_overlap")?;
+    v.positive(s.guards.max_speed, "guards.max_speed")?;
 
     let mut names = BTreeSet::new();
     for (i, m) in s.materials.iter().enumerate() {

@@ -33,6 +33,7 @@ struct Totals {
     damping: f64,
     friction: f64,
     contacts: usize,
+    deepest: Deepest,
 }
 
 impl std::ops::AddAssign for Totals {
@@ -41,7 +42,21 @@ impl std::ops::AddAssign for Totals {
         self.damping += o.damping;
         self.friction += o.friction;
         self.contacts += o.contacts;
+        if o.deepest.ratio > self.deepest.ratio {
+            self.deepest = o.deepest;
+        }
     }
+}
+
+/// The deepest contact of a step: overlap over the smaller radius, and its pair.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Deepest {
+    /// U_n / min(r_A, r_B).
+    pub ratio: f64,
+    /// The pair (sphere, sphere or wall).
+    pub pair: (u32, u32),
+    /// True for a sphere-wall pair.
+    pub wall: bool,
 }
 
 /// Positions and velocities of the bodies, read by the contact pass.
@@ -62,15 +77,20 @@ impl Motion<'_> {
 
 /// One contact list's pass: how to find a pair's geometry, whether the partner is a body
 /// (else a wall), and what the pairs read: sphere owners, body motion, the time step (s).
-struct Pass<'a, G: Fn(u32, u32) -> Option<ContactGeometry> + Sync> {
+struct Pass<'a, G: Fn(u32, u32) -> Option<ContactGeometry> + Sync, R: Fn(u32, u32) -> f64 + Sync> {
     geometry: G,
+    smaller_radius: R,
     with_partner: bool,
     owner: &'a [u32],
     motion: Motion<'a>,
     dt: f64,
 }
 
-impl<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync> Pass<'_, G> {
+impl<G, R> Pass<'_, G, R>
+where
+    G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
+    R: Fn(u32, u32) -> f64 + Sync,
+{
     /// The body of sphere `s`.
     #[inline]
     fn body(&self, s: u32) -> usize {
@@ -102,6 +122,11 @@ impl<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync> Pass<'_, G> {
             damping: f.damping_loss,
             friction: f.friction_loss,
             contacts: 1,
+            deepest: Deepest {
+                ratio: g.overlap / (self.smaller_radius)(a, b),
+                pair: (a, b),
+                wall: !self.with_partner,
+            },
         };
         Some(PairForce {
             force: f.force,
@@ -110,9 +135,10 @@ impl<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync> Pass<'_, G> {
     }
 }
 
-/// Computes every contact force and the forces and torques on every body. A candidate that
-/// does not touch loses its history (REFERENCE.md section 1: reset on separation).
-pub(super) fn accumulate(sim: &mut Simulation) -> StepEnergy {
+/// Computes every contact force and the forces and torques on every body, and returns the
+/// contacts' energy terms and the deepest contact. A candidate that does not touch loses its
+/// history (REFERENCE.md section 1: reset on separation).
+pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
     let Simulation {
         bodies,
         spheres,
@@ -145,6 +171,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> StepEnergy {
             let (x, r) = (&spheres.position, &spheres.radius);
             sphere_sphere(&x[a], r[a], &x[b], r[b])
         },
+        smaller_radius: |a: u32, b: u32| spheres.radius[a as usize].min(spheres.radius[b as usize]),
         with_partner: true,
         owner: &spheres.body,
         motion,
@@ -154,6 +181,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> StepEnergy {
         geometry: |s: u32, w: u32| {
             walls[w as usize].contact(&spheres.position[s as usize], spheres.radius[s as usize])
         },
+        smaller_radius: |s: u32, _| spheres.radius[s as usize],
         with_partner: false,
         owner: &spheres.body,
         motion,
@@ -183,23 +211,33 @@ pub(super) fn accumulate(sim: &mut Simulation) -> StepEnergy {
         );
         (pp, pc)
     };
-    StepEnergy {
+    let deepest = if pc.deepest.ratio > pp.deepest.ratio {
+        pc.deepest
+    } else {
+        pp.deepest
+    };
+    let energy = StepEnergy {
         elastic: pp.elastic + pc.elastic,
         damping_pp: pp.damping,
         damping_pc: pc.damping,
         friction_pp: pp.friction,
         friction_pc: pc.friction,
         contacts: pp.contacts + pc.contacts,
-    }
+    };
+    (energy, deepest)
 }
 
 /// One thread: evaluates every candidate of `list` and applies each force at once with
 /// `apply(body, force, sign)`.
-fn serial_pass<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync>(
+fn serial_pass<G, R>(
     list: &mut ContactList,
-    pass: &Pass<G>,
+    pass: &Pass<G, R>,
     apply: &mut impl FnMut(usize, &PairForce, f64),
-) -> Totals {
+) -> Totals
+where
+    G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
+    R: Fn(u32, u32) -> f64 + Sync,
+{
     let mut chunks = Vec::with_capacity(list.len().div_ceil(CHUNK));
     for (c, history) in list.history.chunks_mut(CHUNK).enumerate() {
         let mut chunk = Totals::default();
@@ -219,11 +257,15 @@ fn serial_pass<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync>(
 }
 
 /// Many threads: evaluates every candidate of `list` into `out` (zero when not touching).
-fn parallel_pass<G: Fn(u32, u32) -> Option<ContactGeometry> + Sync>(
+fn parallel_pass<G, R>(
     list: &mut ContactList,
     out: &mut Vec<PairForce>,
-    pass: &Pass<G>,
-) -> Totals {
+    pass: &Pass<G, R>,
+) -> Totals
+where
+    G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
+    R: Fn(u32, u32) -> f64 + Sync,
+{
     out.resize(list.len(), PairForce::default());
     let (pairs, params) = (&list.pairs, &list.params);
     let partials = out

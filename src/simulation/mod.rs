@@ -18,8 +18,8 @@ use crate::engine::rapier::RapierModel;
 use crate::geometry::Wall;
 use crate::material::MaterialTable;
 use crate::math::Vec3;
-use crate::scenario::{EngineKind, Scenario};
-use forces::PairForce;
+use crate::scenario::{EngineKind, GuardSpec, Scenario};
+use forces::{Deepest, PairForce};
 
 /// Everything one run advances.
 pub struct Simulation {
@@ -53,6 +53,8 @@ pub struct Simulation {
     detector: Detector,
     datum: f64,
     evaluated: Option<StepEnergy>,
+    deepest: Deepest,
+    guards: GuardSpec,
 }
 
 impl Simulation {
@@ -100,6 +102,8 @@ impl Simulation {
             },
             datum: scenario.energy.datum,
             evaluated: None,
+            deepest: Deepest::default(),
+            guards: scenario.guards.clone(),
         }
     }
 

@@ -29,7 +29,8 @@ impl Simulation {
         let start = Instant::now();
         self.detect();
         let start = StageTimes::lap(&mut self.times.detect, start);
-        let contacts = forces::accumulate(self);
+        let (contacts, deepest) = forces::accumulate(self);
+        self.deepest = deepest;
         self.ledger.book(&contacts);
         StageTimes::lap(&mut self.times.forces, start);
         self.evaluated = Some(contacts);
@@ -57,20 +58,56 @@ impl Simulation {
     /// (run first if it was not). Fails on a non-finite state, naming the body and step.
     pub fn integrate(&mut self) -> Result<(), Error> {
         self.evaluate();
+        self.check_overlap()?;
         let start = Instant::now();
-        let bad = integrate(&mut self.bodies, &self.gravity, self.dt);
+        let bad = integrate(
+            &mut self.bodies,
+            &self.gravity,
+            self.guards.max_speed,
+            self.dt,
+        );
         self.spheres.update_positions(&self.bodies);
         StageTimes::lap(&mut self.times.integrate, start);
         self.evaluated = None;
         self.step += 1;
         match bad {
-            Some(body) => Err(Error::Unstable {
+            Some((body, speed)) => Err(Error::Unstable {
                 step: self.step,
                 body,
-                what: "position, velocity or angular velocity is not finite".into(),
+                what: if speed.is_finite() {
+                    format!(
+                        "speed {speed:.3e} m/s above guards.max_speed = {} m/s",
+                        self.guards.max_speed
+                    )
+                } else {
+                    "position, velocity or angular velocity is not finite".into()
+                },
             }),
             None => Ok(()),
         }
+    }
+
+    /// Fails when this step's deepest contact exceeds `guards.max_overlap` of its smaller
+    /// radius, naming the bodies.
+    fn check_overlap(&self) -> Result<(), Error> {
+        let d = self.deepest;
+        if d.ratio <= self.guards.max_overlap {
+            return Ok(());
+        }
+        let body = |s: u32| self.spheres.body[s as usize];
+        let partner = if d.wall {
+            format!("wall {}", d.pair.1)
+        } else {
+            format!("body {}", body(d.pair.1))
+        };
+        Err(Error::Unstable {
+            step: self.step,
+            body: body(d.pair.0) as usize,
+            what: format!(
+                "overlap of {:.3} of the smaller radius with {partner}, above guards.max_overlap = {}",
+                d.ratio, self.guards.max_overlap
+            ),
+        })
     }
 
     /// One whole step: [`Simulation::evaluate`] then [`Simulation::integrate`].
