@@ -123,16 +123,15 @@ fn update_progress(bar: &mut Option<ProgressBar>, start: Instant, n: u64, steps:
     if bar.is_none() && start.elapsed() > Duration::from_secs(3) {
         let b = ProgressBar::new(steps);
         b.set_style(
-            ProgressStyle::with_template(
-                "{bar:30} step {pos}/{len}  t = {msg} s  {per_sec}  ETA {eta}",
-            )
-            .expect("the template is valid"),
+            ProgressStyle::with_template("{bar:30} step {pos}/{len}  {msg}  ETA {eta}")
+                .expect("the template is valid"),
         );
         *bar = Some(b);
     }
     if let Some(b) = bar {
         b.set_position(n);
-        b.set_message(format!("{t:.4}"));
+        let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        b.set_message(format!("t = {t:.4} s  {rate:.0} steps/s"));
     }
 }
 

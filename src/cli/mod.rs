@@ -144,7 +144,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             let m = &outcome.summary;
             let e = &m.energy;
             println!(
-                "ran {} steps ({} s simulated) of {} bodies in {:.1} s: {:.3e} particle-steps/s",
+                "ran {} steps ({:.4} s simulated) of {} bodies in {:.1} s: {:.3e} particle-steps/s",
                 m.steps, m.sim_time_s, m.bodies, m.wall_time_s, m.particle_steps_per_second
             );
             println!(
