@@ -259,50 +259,41 @@ fn two_spheres(dir: &Path, x: f64, velocity: f64) -> String {
     path.display().to_string()
 }
 
+/// Runs `scenario` into a folder of `dir` expecting it to go unstable: exit code 1; returns
+/// the error message and the summary it still wrote.
+fn run_unstable(dir: &Path, scenario: &str) -> (String, serde_json::Value) {
+    let out = dir.join("out");
+    let o = slitflow(&["run", scenario, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(out.join("bodies.csv").exists() && out.join("energy.csv").exists());
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{err}");
+    (err, serde_json::from_str(&summary).unwrap())
+}
+
 #[test]
 fn an_overlap_too_deep_stops_the_run_and_keeps_its_outputs() {
     let dir = temp("overlap");
-    let out = dir.join("out");
-    let o = slitflow(&[
-        "run",
-        &two_spheres(&dir, 0.008, 0.0),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let (err, summary) = run_unstable(&dir, &two_spheres(&dir, 0.008, 0.0));
     assert!(
         err.contains("step 0") && err.contains("body 0") && err.contains("body 1"),
         "{err}"
     );
     assert!(err.contains("guards.max_overlap"), "{err}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert!(summary["stop_reason"].as_str().unwrap().contains("overlap"));
-    assert!(out.join("bodies.csv").exists() && out.join("energy.csv").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn a_body_too_fast_stops_the_run() {
     let dir = temp("speed");
-    let out = dir.join("out");
-    let o = slitflow(&[
-        "run",
-        &two_spheres(&dir, 0.5, 250.0),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let (err, summary) = run_unstable(&dir, &two_spheres(&dir, 0.5, 250.0));
     assert!(
         err.contains("step 1") && err.contains("body 1") && err.contains("max_speed"),
         "{err}"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["stop_reason"].as_str().unwrap().contains("speed"));
     assert_eq!(summary["steps"], 1);
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -89,13 +89,6 @@ impl BodySet {
         self.torque.push(Vec3::zeros());
     }
 
-    /// Angular velocity of body `i` from its angular momentum: omega = R I^-1 R^T L.
-    pub fn omega_from_momentum(&self, i: usize) -> Vec3 {
-        let q = &self.orientation[i];
-        let body = q.inverse() * self.angular_momentum[i];
-        q * body.component_div(&self.inertia[i])
-    }
-
     /// Kinetic energy, J (paper Eq. 9, with the full inertia tensor: 0.5 m v^2 +
     /// 0.5 omega . I omega), at the instant of the positions. Symplectic Euler's velocities
     /// lie half a step behind its positions (it is leapfrog), so the velocity used is
