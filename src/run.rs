@@ -18,6 +18,8 @@ pub struct RunOptions {
     pub out_dir: Option<PathBuf>,
     /// Show a progress bar on a terminal once the run has taken a few seconds.
     pub progress: bool,
+    /// The `--set` overrides applied to the scenario, recorded in the provenance.
+    pub overrides: Vec<String>,
 }
 
 /// A finished run.
@@ -85,7 +87,7 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
         .iter()
         .map(|r| r.closure_error.abs())
         .fold(0.0, f64::max);
-    let provenance = Provenance::new(scenario, source);
+    let provenance = Provenance::new(scenario, source, &options.overrides);
     let summary = Summary {
         provenance,
         stop_reason: failure

@@ -297,3 +297,62 @@ fn a_body_too_fast_stops_the_run() {
     assert_eq!(summary["steps"], 1);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn set_overrides_a_field_validates_it_and_is_recorded() {
+    let dir = temp("set");
+    let scenario = short_scenario(&dir, "0.02");
+    let out = dir.join("out");
+    run_into(
+        &scenario,
+        &out,
+        &[
+            "--set",
+            "simulation.duration=0.01",
+            "--set",
+            "detection.skin=0.002",
+        ],
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["steps"], 1000);
+    let p = &summary["provenance"];
+    assert_eq!(p["scenario"]["detection"]["skin"], 0.002);
+    assert_eq!(p["overrides"][0], "simulation.duration=0.01");
+    assert!(std::fs::read_to_string(out.join("energy.csv"))
+        .unwrap()
+        .contains("detection.skin=0.002"));
+
+    let o = slitflow(&[
+        "check",
+        &scenario,
+        "--set",
+        "simulation.engine=core",
+        "--set",
+        "walls[4].remove_at=0.1",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let printed =
+        slitflow::scenario::parse_str(&String::from_utf8(o.stdout).unwrap(), "printed").unwrap();
+    assert_eq!(
+        printed.simulation.engine,
+        slitflow::scenario::EngineKind::Core
+    );
+    assert_eq!(printed.walls[4].remove_at(), Some(0.1));
+
+    for (set, field) in [
+        ("simulation.dt=-1.0", "simulation.dt"),
+        ("simulation.sead=3", "simulation.sead"),
+        ("walls[9].remove_at=1.0", "walls[9].remove_at"),
+        ("simulation.dt", "simulation.dt"),
+    ] {
+        let o = slitflow(&["check", &scenario, "--set", set]);
+        assert_eq!(o.status.code(), Some(2), "{set}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(field) && err.contains("short.toml"),
+            "{set}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -16,6 +16,7 @@ fn same_scenario_and_seed_give_identical_summaries() {
             &RunOptions {
                 out_dir: Some(out.clone()),
                 progress: false,
+                overrides: Vec::new(),
             },
         )
         .unwrap();

@@ -177,6 +177,7 @@ fn collapse(engine: EngineKind, dir: &std::path::Path) {
     let options = RunOptions {
         out_dir: Some(dir.to_path_buf()),
         progress: false,
+        overrides: Vec::new(),
     };
     run(&s, "<test>", &options).unwrap();
 }

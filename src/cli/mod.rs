@@ -42,11 +42,17 @@ pub enum Command {
         /// Engine, overriding `simulation.engine` of the scenario.
         #[arg(long, value_enum)]
         engine: Option<EngineKind>,
+        /// Override a scenario field, `key.path=value` (repeatable), validated like the file.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Validate a scenario and print it with every default filled in.
     Check {
         /// Scenario file (TOML).
         scenario: PathBuf,
+        /// Override a scenario field, `key.path=value` (repeatable), validated like the file.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Time the common collapse benchmark and print particle-steps per second.
     Bench {
@@ -68,6 +74,9 @@ pub enum Command {
         /// Engine, overriding `simulation.engine` of the scenario.
         #[arg(long, value_enum)]
         engine: Option<EngineKind>,
+        /// Override a scenario field, `key.path=value` (repeatable), validated like the file.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Compare two runs' outputs quantity by quantity against a tolerance table; exit code 0
     /// when all agree, 1 when any does not.
@@ -102,17 +111,21 @@ pub fn main() -> i32 {
     }
 }
 
-/// Loads the scenario at `path` (or the embedded one) and applies the engine override.
+/// Loads the scenario at `path` (or the embedded one) with the `--set` overrides and the
+/// engine override.
 fn load(
     path: Option<&Path>,
     embedded: &str,
     name: &str,
     engine: Option<EngineKind>,
+    set: &[String],
 ) -> Result<(Scenario, String), Error> {
-    let (mut s, source) = match path {
-        Some(p) => (scenario::load_file(p)?, p.display().to_string()),
-        None => (scenario::parse_str(embedded, name)?, name.to_owned()),
+    let (text, source) = match path {
+        Some(p) => (scenario::read_file(p)?, p.display().to_string()),
+        None => (embedded.to_owned(), name.to_owned()),
     };
+    let text = scenario::with_overrides(&text, &source, set)?;
+    let mut s = scenario::parse_str(&text, &source)?;
     if let Some(e) = engine {
         s.simulation.engine = e;
     }
@@ -129,16 +142,19 @@ fn execute(command: Command) -> Result<bool, Error> {
             threads: _,
             profile,
             engine,
+            set,
         } => {
             let (s, source) = load(
                 scenario.as_deref(),
                 DEFAULT_SCENARIO,
                 DEFAULT_SCENARIO_NAME,
                 engine,
+                &set,
             )?;
             let options = RunOptions {
                 out_dir: Some(out.clone()),
                 progress: !quiet && std::io::stderr().is_terminal(),
+                overrides: set,
             };
             let outcome = run::run(&s, &source, &options)?;
             let m = &outcome.summary;
@@ -171,8 +187,8 @@ fn execute(command: Command) -> Result<bool, Error> {
             );
             Ok(true)
         }
-        Command::Check { scenario } => {
-            let s = scenario::load_file(&scenario)?;
+        Command::Check { scenario, set } => {
+            let (s, _) = load(Some(&scenario), "", "", None, &set)?;
             let (_, contact) = run::prepare(&s)?;
             print!(
                 "{}",
@@ -194,12 +210,14 @@ fn execute(command: Command) -> Result<bool, Error> {
             threads: _,
             profile,
             engine,
+            set,
         } => {
             let (s, _) = load(
                 scenario.as_deref(),
                 bench::BENCH_SCENARIO,
                 bench::BENCH_SCENARIO_NAME,
                 engine,
+                &set,
             )?;
             let r = bench::run(&s, steps)?;
             if json {

@@ -13,6 +13,8 @@ pub struct Provenance {
     pub git_revision: String,
     /// The scenario file, or the name of the embedded scenario.
     pub scenario_source: String,
+    /// Command-line overrides (`--set key.path=value`) applied to it, in order.
+    pub overrides: Vec<String>,
     /// Random seed of the run.
     pub seed: u64,
     /// The scenario as run, every default filled in.
@@ -20,12 +22,13 @@ pub struct Provenance {
 }
 
 impl Provenance {
-    /// Provenance of a run of `scenario` read from `source`.
-    pub fn new(scenario: &Scenario, source: &str) -> Self {
+    /// Provenance of a run of `scenario` read from `source` with `overrides`.
+    pub fn new(scenario: &Scenario, source: &str, overrides: &[String]) -> Self {
         Self {
             slitflow_version: env!("CARGO_PKG_VERSION").to_owned(),
             git_revision: env!("SLITFLOW_GIT_REVISION").to_owned(),
             scenario_source: source.to_owned(),
+            overrides: overrides.to_vec(),
             seed: scenario.simulation.seed,
             scenario: scenario.clone(),
         }
@@ -35,10 +38,11 @@ impl Provenance {
     /// version, revision, source and seed, then the scenario as compact JSON.
     pub fn csv_header(&self) -> String {
         format!(
-            "# slitflow {} (git {}) scenario {} seed {}\n# scenario {}\n",
+            "# slitflow {} (git {}) scenario {} overrides [{}] seed {}\n# scenario {}\n",
             self.slitflow_version,
             self.git_revision,
             self.scenario_source,
+            self.overrides.join(" "),
             self.seed,
             serde_json::to_string(&self.scenario).expect("a scenario serialises")
         )

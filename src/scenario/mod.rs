@@ -10,5 +10,7 @@ mod spec;
 mod validate;
 
 pub use error::ScenarioError;
-pub use load::{load_file, parse_str, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
+pub use load::{
+    load_file, parse_str, read_file, with_overrides, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME,
+};
 pub use spec::*;
