@@ -39,20 +39,17 @@ pub enum Command {
         /// Print the wall-clock time of each stage of the step.
         #[arg(long)]
         profile: bool,
-        /// Engine, overriding `simulation.engine` of the scenario.
-        #[arg(long, value_enum)]
-        engine: Option<EngineKind>,
-        /// Override a scenario field, `key.path=value` (repeatable), validated like the file.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        /// Changes to the scenario.
+        #[command(flatten)]
+        overrides: Overrides,
     },
     /// Validate a scenario and print it with every default filled in.
     Check {
         /// Scenario file (TOML).
         scenario: PathBuf,
-        /// Override a scenario field, `key.path=value` (repeatable), validated like the file.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        /// Changes to the scenario.
+        #[command(flatten)]
+        overrides: Overrides,
     },
     /// Time the common collapse benchmark and print particle-steps per second.
     Bench {
@@ -71,12 +68,9 @@ pub enum Command {
         /// Print the wall-clock time of each stage of the timed steps.
         #[arg(long)]
         profile: bool,
-        /// Engine, overriding `simulation.engine` of the scenario.
-        #[arg(long, value_enum)]
-        engine: Option<EngineKind>,
-        /// Override a scenario field, `key.path=value` (repeatable), validated like the file.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        /// Changes to the scenario.
+        #[command(flatten)]
+        overrides: Overrides,
     },
     /// Compare two runs' outputs quantity by quantity against a tolerance table; exit code 0
     /// when all agree, 1 when any does not.
@@ -89,6 +83,17 @@ pub enum Command {
         #[arg(long)]
         tolerances: Option<PathBuf>,
     },
+}
+
+/// Changes to a scenario given on the command line.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct Overrides {
+    /// Engine, overriding `simulation.engine` of the scenario.
+    #[arg(long, value_enum)]
+    engine: Option<EngineKind>,
+    /// Override a scenario field, `key.path=value` (repeatable), validated like the file.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 /// Runs the command line; returns the process exit code (0 success, 2 bad input, 1 failure).
@@ -111,22 +116,21 @@ pub fn main() -> i32 {
     }
 }
 
-/// Loads the scenario at `path` (or the embedded one) with the `--set` overrides and the
-/// engine override.
+/// Loads the scenario at `path` (or the embedded one) with the `--set` and `--engine`
+/// overrides.
 fn load(
     path: Option<&Path>,
     embedded: &str,
     name: &str,
-    engine: Option<EngineKind>,
-    set: &[String],
+    overrides: &Overrides,
 ) -> Result<(Scenario, String), Error> {
     let (text, source) = match path {
         Some(p) => (scenario::read_file(p)?, p.display().to_string()),
         None => (embedded.to_owned(), name.to_owned()),
     };
-    let text = scenario::with_overrides(&text, &source, set)?;
+    let text = scenario::with_overrides(&text, &source, &overrides.set)?;
     let mut s = scenario::parse_str(&text, &source)?;
-    if let Some(e) = engine {
+    if let Some(e) = overrides.engine {
         s.simulation.engine = e;
     }
     Ok((s, source))
@@ -141,20 +145,18 @@ fn execute(command: Command) -> Result<bool, Error> {
             quiet,
             threads: _,
             profile,
-            engine,
-            set,
+            overrides,
         } => {
             let (s, source) = load(
                 scenario.as_deref(),
                 DEFAULT_SCENARIO,
                 DEFAULT_SCENARIO_NAME,
-                engine,
-                &set,
+                &overrides,
             )?;
             let options = RunOptions {
                 out_dir: Some(out.clone()),
                 progress: !quiet && std::io::stderr().is_terminal(),
-                overrides: set,
+                overrides: overrides.set,
             };
             let outcome = run::run(&s, &source, &options)?;
             let m = &outcome.summary;
@@ -187,8 +189,11 @@ fn execute(command: Command) -> Result<bool, Error> {
             );
             Ok(true)
         }
-        Command::Check { scenario, set } => {
-            let (s, _) = load(Some(&scenario), "", "", None, &set)?;
+        Command::Check {
+            scenario,
+            overrides,
+        } => {
+            let (s, _) = load(Some(&scenario), "", "", &overrides)?;
             let (_, contact) = run::prepare(&s)?;
             print!(
                 "{}",
@@ -209,15 +214,13 @@ fn execute(command: Command) -> Result<bool, Error> {
             scenario,
             threads: _,
             profile,
-            engine,
-            set,
+            overrides,
         } => {
             let (s, _) = load(
                 scenario.as_deref(),
                 bench::BENCH_SCENARIO,
                 bench::BENCH_SCENARIO_NAME,
-                engine,
-                &set,
+                &overrides,
             )?;
             let r = bench::run(&s, steps)?;
             if json {
