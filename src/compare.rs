@@ -117,15 +117,22 @@ impl RunData {
     }
 }
 
-/// Compares the runs in folders `a` and `b` quantity by quantity.
+/// Compares the runs in folders `a` and `b` quantity by quantity. A quantity that neither
+/// run has (the trapping efficiency of two runs without a flume) is left out; one that only
+/// one run has is an error.
 pub fn compare(a: &Path, b: &Path, table: &Tolerances) -> Result<Vec<Row>, Error> {
     let (ra, rb) = (RunData::read(a)?, RunData::read(b)?);
     let e0 = ra
         .summary_value("e0_j")
         .ok_or_else(|| Error::Usage(format!("{}: summary.json has no e0_j", a.display())))?;
+    let has = |run: &RunData, q: &str| match q.strip_prefix("series.") {
+        Some(col) => run.column(col).is_some(),
+        None => run.summary_value(q).is_some(),
+    };
     table
         .quantities
         .iter()
+        .filter(|t| has(&ra, &t.quantity) || has(&rb, &t.quantity))
         .map(|t| {
             let missing = |run: &Path| {
                 Error::Usage(format!("{}: no quantity `{}`", run.display(), t.quantity))

@@ -30,6 +30,9 @@ pub enum Error {
         /// What went wrong.
         what: String,
     },
+    /// The tank did not settle (exit code 1).
+    #[error("{0}")]
+    Settle(String),
     /// A command-line argument is invalid (exit code 2).
     #[error("{0}")]
     Usage(String),
@@ -40,7 +43,7 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Scenario(_) | Error::TimeStep(_) | Error::Usage(_) => 2,
-            Error::Io { .. } | Error::Unstable { .. } => 1,
+            Error::Io { .. } | Error::Unstable { .. } | Error::Settle(_) => 1,
         }
     }
 

@@ -18,7 +18,7 @@ fn temp(name: &str) -> std::path::PathBuf {
 
 /// The default scenario shortened to `duration` s, written to a file in `dir`.
 fn short_scenario(dir: &Path, duration: &str) -> String {
-    let text = slitflow::scenario::DEFAULT_SCENARIO
+    let text = slitflow::scenario::COLUMN_COLLAPSE
         .replace("duration = 1.5", &format!("duration = {duration}"));
     let path = dir.join("short.toml");
     std::fs::write(&path, text).unwrap();
@@ -98,7 +98,7 @@ fn bad_scenario_exits_with_2_and_names_the_field() {
     let path = dir.join("bad.toml");
     std::fs::write(
         &path,
-        slitflow::scenario::DEFAULT_SCENARIO.replace("dt = 1e-5", "dt = -1.0"),
+        slitflow::scenario::COLUMN_COLLAPSE.replace("dt = 1e-5", "dt = -1.0"),
     )
     .unwrap();
     let o = slitflow(&[
@@ -123,7 +123,7 @@ fn a_time_step_above_a_fifth_of_the_contact_is_refused() {
     let path = dir.join("dt.toml");
     std::fs::write(
         &path,
-        slitflow::scenario::DEFAULT_SCENARIO.replace("dt = 1e-5", "dt = 5e-5"),
+        slitflow::scenario::COLUMN_COLLAPSE.replace("dt = 1e-5", "dt = 5e-5"),
     )
     .unwrap();
     let o = slitflow(&["check", path.to_str().unwrap()]);
@@ -133,7 +133,7 @@ fn a_time_step_above_a_fifth_of_the_contact_is_refused() {
         err.contains("allow_large_dt") && err.contains("t_c"),
         "{err}"
     );
-    let allowed = slitflow::scenario::DEFAULT_SCENARIO
+    let allowed = slitflow::scenario::COLUMN_COLLAPSE
         .replace("dt = 1e-5", "dt = 5e-5")
         .replace("seed = 7", "seed = 7\nallow_large_dt = true");
     std::fs::write(&path, allowed).unwrap();
@@ -354,5 +354,68 @@ fn set_overrides_a_field_validates_it_and_is_recorded() {
             "{set}: {err}"
         );
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sweep_runs_every_case_and_tabulates_them() {
+    let dir = temp("sweep");
+    let cases = dir.join("cases");
+    std::fs::create_dir_all(&cases).unwrap();
+    let text = slitflow::scenario::COLUMN_COLLAPSE.replace("duration = 1.5", "duration = 0.01");
+    std::fs::write(cases.join("one.toml"), &text).unwrap();
+    std::fs::write(cases.join("two.toml"), text.replace("seed = 7", "seed = 8")).unwrap();
+    let out = dir.join("out");
+    let sweep = || {
+        slitflow(&[
+            "sweep",
+            cases.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            "2",
+        ])
+    };
+
+    // A bad file stops the sweep before anything runs, naming the file and the field.
+    std::fs::write(
+        cases.join("bad.toml"),
+        text.replace("dt = 1e-5", "dt = -1.0"),
+    )
+    .unwrap();
+    let o = sweep();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("bad.toml") && stderr.contains("simulation.dt"),
+        "{stderr}"
+    );
+    assert!(!out.join("one").exists());
+    std::fs::remove_file(cases.join("bad.toml")).unwrap();
+
+    // A case that goes unstable fails the sweep, and its summary still lands in the table.
+    let fast = text.replace("[output]", "[guards]\nmax_speed = 1e-6\n\n[output]");
+    std::fs::write(cases.join("unstable.toml"), fast).unwrap();
+    let o = sweep();
+    assert_eq!(o.status.code(), Some(1), "a failed case fails the sweep");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("failed:") && stderr.contains("unstable.toml"),
+        "{stderr}"
+    );
+    let log = std::fs::read_to_string(out.join("unstable.log")).unwrap();
+    assert!(log.contains("max_speed"), "{log}");
+    let table = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = table.lines().collect();
+    assert_eq!(lines.len(), 4, "a header and the three cases:\n{table}");
+    assert!(lines[0].starts_with("run,assembly,model,b_over_dmax,stop_reason"));
+    assert!(lines[1].contains("one") && lines[1].contains("completed"));
+    assert!(lines[2].contains("two") && lines[2].contains("completed"));
+    assert!(lines[3].contains("unstable") && lines[3].contains("max_speed"));
+    let report = slitflow(&["report", out.to_str().unwrap()]);
+    assert!(report.status.success());
+    assert!(String::from_utf8_lossy(&report.stdout).contains("not a flume run"));
+    let fit = slitflow(&["fit", out.to_str().unwrap()]);
+    assert_eq!(fit.status.code(), Some(2), "no flume runs to fit");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,11 +1,11 @@
 //! Same scenario and seed twice: identical results, bit for bit (engine issue, test 7).
 
 use slitflow::run::{run, RunOptions};
-use slitflow::scenario::{parse_str, DEFAULT_SCENARIO};
+use slitflow::scenario::{parse_str, COLUMN_COLLAPSE};
 
 #[test]
 fn same_scenario_and_seed_give_identical_summaries() {
-    let text = DEFAULT_SCENARIO.replace("duration = 1.5", "duration = 0.05");
+    let text = COLUMN_COLLAPSE.replace("duration = 1.5", "duration = 0.05");
     let s = parse_str(&text, "<test>").unwrap();
     let dir = std::env::temp_dir().join(format!("slitflow-determinism-{}", std::process::id()));
     let read = |sub: &str| {
@@ -15,8 +15,7 @@ fn same_scenario_and_seed_give_identical_summaries() {
             "<test>",
             &RunOptions {
                 out_dir: Some(out.clone()),
-                progress: false,
-                overrides: Vec::new(),
+                ..RunOptions::default()
             },
         )
         .unwrap();
@@ -41,7 +40,7 @@ fn same_scenario_and_seed_give_identical_summaries() {
 
 #[test]
 fn another_seed_gives_another_assembly() {
-    let a = parse_str(DEFAULT_SCENARIO, "<test>").unwrap();
+    let a = parse_str(COLUMN_COLLAPSE, "<test>").unwrap();
     let mut b = a.clone();
     b.simulation.seed += 1;
     let (sa, sb) = (
@@ -53,7 +52,7 @@ fn another_seed_gives_another_assembly() {
 
 #[test]
 fn one_and_two_threads_give_the_same_bits() {
-    let text = DEFAULT_SCENARIO.replace("duration = 1.5", "duration = 0.45");
+    let text = COLUMN_COLLAPSE.replace("duration = 1.5", "duration = 0.45");
     let s = parse_str(&text, "<test>").unwrap();
     let on = |threads| {
         slitflow::parallel::with_threads(threads, || {

@@ -176,8 +176,7 @@ fn collapse(engine: EngineKind, dir: &std::path::Path) {
     s.simulation.engine = engine;
     let options = RunOptions {
         out_dir: Some(dir.to_path_buf()),
-        progress: false,
-        overrides: Vec::new(),
+        ..RunOptions::default()
     };
     run(&s, "<test>", &options).unwrap();
 }

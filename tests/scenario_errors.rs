@@ -1,15 +1,15 @@
 //! Bad scenario input gives a clear error naming the file, the field path and the reason
 //! (engine issue: one test per kind of bad input).
 
-use slitflow::scenario::{parse_str, ScenarioError, DEFAULT_SCENARIO};
+use slitflow::scenario::{parse_str, ScenarioError, COLUMN_COLLAPSE};
 
 /// The default scenario with `from` replaced by `to`, parsed; it must fail.
 fn error(from: &str, to: &str) -> ScenarioError {
     assert!(
-        DEFAULT_SCENARIO.contains(from),
+        COLUMN_COLLAPSE.contains(from),
         "the default scenario has no `{from}`"
     );
-    let text = DEFAULT_SCENARIO.replacen(from, to, 1);
+    let text = COLUMN_COLLAPSE.replacen(from, to, 1);
     parse_str(&text, "bad.toml").expect_err("the scenario should be refused")
 }
 
@@ -30,7 +30,7 @@ fn assert_error(e: &ScenarioError, field: &str, reason_part: &str) {
 
 #[test]
 fn the_default_scenario_is_valid() {
-    parse_str(DEFAULT_SCENARIO, "default").unwrap();
+    parse_str(COLUMN_COLLAPSE, "default").unwrap();
 }
 
 #[test]
@@ -55,7 +55,7 @@ fn unknown_field_in_a_wall_is_named() {
 #[test]
 fn negative_radius_is_refused() {
     let text = format!(
-        "{DEFAULT_SCENARIO}\n[[bodies]]\nradius = -0.01\nposition = [1.0, 0.1, 0.1]\nmaterial = \"grain\"\n"
+        "{COLUMN_COLLAPSE}\n[[bodies]]\nradius = -0.01\nposition = [1.0, 0.1, 0.1]\nmaterial = \"grain\"\n"
     );
     let e = parse_str(&text, "bad.toml").unwrap_err();
     assert_error(&e, "bodies[0].radius", "must be positive");
@@ -121,4 +121,59 @@ fn malformed_toml_is_refused_with_the_file_name() {
     let e = parse_str("[simulation\ndt = 1", "bad.toml").unwrap_err();
     assert_eq!(e.file, "bad.toml");
     assert!(e.field.is_empty());
+}
+
+/// The quick flume scenario with `from` replaced by `to`, parsed; it must fail.
+fn flume_error(from: &str, to: &str) -> ScenarioError {
+    let quick = slitflow::scenario::DEFAULT_SCENARIO;
+    assert!(quick.contains(from), "the quick flume has no `{from}`");
+    parse_str(&quick.replacen(from, to, 1), "bad.toml").expect_err("the scenario should be refused")
+}
+
+#[test]
+fn the_quick_flume_is_valid() {
+    parse_str(slitflow::scenario::DEFAULT_SCENARIO, "quick").unwrap();
+}
+
+#[test]
+fn dam_spacing_given_twice_is_refused() {
+    let e = flume_error("b_over_dmax = 3.0", "b_over_dmax = 3.0\nb = 0.09");
+    assert_error(&e, "flume.dam", "exactly one of `b`");
+}
+
+#[test]
+fn slits_wider_than_the_channel_are_refused() {
+    let e = flume_error("b_over_dmax = 3.0", "b_over_dmax = 6.0");
+    assert_error(&e, "flume.dam", "no room for three posts");
+}
+
+#[test]
+fn dam_off_the_flume_is_refused() {
+    let e = flume_error("distance = 0.5 ", "distance = 2.0 ");
+    assert_error(&e, "flume.dam.distance", "outside the flumes");
+}
+
+#[test]
+fn tank_longer_than_its_flume_is_refused() {
+    let e = flume_error("tank = { length = 0.3,", "tank = { length = 1.3,");
+    assert_error(&e, "flume.tank.length", "shorter than the upstream flume");
+}
+
+#[test]
+fn assembly_that_cannot_fill_the_tank_is_refused() {
+    let e = flume_error("count = 1000", "count = 10");
+    assert_error(&e, "assembly.count", "cannot fill");
+}
+
+#[test]
+fn assembly_without_a_flume_is_refused() {
+    let text = format!("{COLUMN_COLLAPSE}\n[assembly]\ncount = 10\nmaterial = \"grain\"\n");
+    let e = parse_str(&text, "bad.toml").unwrap_err();
+    assert_error(&e, "assembly", "poured into a [flume]");
+}
+
+#[test]
+fn unknown_bed_material_is_refused() {
+    let e = flume_error("[flume]\n", "[flume]\nbed_material = \"ice\"\n");
+    assert_error(&e, "flume.bed_material", "unknown material `ice`");
 }

@@ -58,7 +58,7 @@ fn uniform(rng: &mut Pcg64, half_width: f64) -> f64 {
 }
 
 /// A rotation drawn uniformly over SO(3) (Shoemake's method).
-fn random_rotation(rng: &mut Pcg64) -> Quat {
+pub(super) fn random_rotation(rng: &mut Pcg64) -> Quat {
     let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
     let tau = std::f64::consts::TAU;
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());

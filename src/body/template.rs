@@ -20,3 +20,11 @@ pub struct BodyTemplate {
     /// Material.
     pub material: MaterialId,
 }
+
+impl BodyTemplate {
+    /// The orientation that turns the body's x axis (the clump axis) onto unit `axis`.
+    pub fn axis_orientation(axis: &Vec3) -> Quat {
+        Quat::rotation_between(&Vec3::x(), axis)
+            .unwrap_or_else(|| Quat::from_axis_angle(&Vec3::z_axis(), std::f64::consts::PI))
+    }
+}

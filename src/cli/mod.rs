@@ -6,6 +6,7 @@ use crate::error::Error;
 use crate::parallel;
 use crate::run::{self, RunOptions};
 use crate::scenario::{self, EngineKind, Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
+use crate::study::{fit, report, sweep, table};
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -42,6 +43,52 @@ pub enum Command {
         /// Changes to the scenario.
         #[command(flatten)]
         overrides: Overrides,
+    },
+    /// Pour a flume scenario's assembly into its tank, settle it with the gate closed and
+    /// write the settled tank (to `assembly.settled`, or `--out`) for its runs to reuse.
+    Settle {
+        /// Scenario file (TOML) with a [flume] and an [assembly].
+        scenario: PathBuf,
+        /// File to write instead of `assembly.settled`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Threads for the step (0: one per core); results do not depend on it.
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Changes to the scenario.
+        #[command(flatten)]
+        overrides: Overrides,
+    },
+    /// Run many scenarios (files, or folders of *.toml), one process each, and write
+    /// OUT/sweep.csv with a row per case.
+    Sweep {
+        /// Scenario files or folders.
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
+        /// Output folder: a folder per case, the table and the logs.
+        #[arg(long, default_value = "sweep")]
+        out: PathBuf,
+        /// Cases run at once (one thread each).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Override a field of every scenario, `key.path=value` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Fit T = a1 exp(-a2 b/d_max) + a3 (paper Eq. 13) per shape to finished flume runs.
+    Fit {
+        /// Run folders, or folders of run folders (a sweep's output).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+    },
+    /// Print the paper's results (REFERENCE.md section 5) beside the measured ones.
+    Report {
+        /// Run folders, or folders of run folders (a sweep's output).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
     },
     /// Validate a scenario and print it with every default filled in.
     Check {
@@ -100,8 +147,14 @@ pub struct Overrides {
 pub fn main() -> i32 {
     let cli = Cli::parse();
     let threads = match &cli.command {
-        Command::Run { threads, .. } | Command::Bench { threads, .. } => *threads,
-        Command::Check { .. } | Command::Compare { .. } => 1,
+        Command::Run { threads, .. }
+        | Command::Bench { threads, .. }
+        | Command::Settle { threads, .. } => *threads,
+        Command::Check { .. }
+        | Command::Compare { .. }
+        | Command::Sweep { .. }
+        | Command::Fit { .. }
+        | Command::Report { .. } => 1,
     };
     let result = parallel::with_threads(threads, || execute(cli.command))
         .map_err(Error::Usage)
@@ -136,6 +189,43 @@ fn load(
     Ok((s, source))
 }
 
+/// The folder relative paths of a scenario file are taken from.
+fn base_dir(scenario: Option<&Path>) -> PathBuf {
+    scenario
+        .and_then(Path::parent)
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+}
+
+/// Prints what a flume run measured.
+fn print_flume(stop_reason: &str, f: &crate::measure::FlumeResults) {
+    println!(
+        "flume ({}, H_i = {:.3} m, [t] unit {:.4} s): stopped {stop_reason}; kinetic peak at [t] = {:.2}",
+        f.model, f.drop_height_m, f.time_unit_s, f.kinetic_peak_t_star
+    );
+    if let (Some(d), Some(t)) = (&f.dam, &f.trapping) {
+        println!(
+            "dam b = {:.3} m (b/d_max = {:.2}{}): trapping efficiency {:.3}, through slits {:.3}, \
+             overtopped {:.3}",
+            d.b,
+            d.b_over_dmax,
+            if d.built { "" } else { ", not built" },
+            t.trapping_efficiency,
+            t.passed_through_slits,
+            t.overtopped
+        );
+    }
+    match &f.front {
+        Some(a) => println!(
+            "front at the dam at [t] = {:.2}: v {:.2} m/s, h {:.3} m, F_r {:.2}, h/d {:.2}, I {:.2}",
+            a.arrival_t_star, a.velocity, a.depth, a.froude, a.h_over_d, a.inertial_number
+        ),
+        None => println!("the front did not reach the dam"),
+    }
+    if let Some(p) = f.dam_force_peak_n {
+        println!("peak force on the dam {p:.1} N");
+    }
+}
+
 /// Runs one command; `Ok(false)` when it ran but found a disagreement (`compare`).
 fn execute(command: Command) -> Result<bool, Error> {
     match command {
@@ -157,6 +247,9 @@ fn execute(command: Command) -> Result<bool, Error> {
                 out_dir: Some(out.clone()),
                 progress: !quiet && std::io::stderr().is_terminal(),
                 overrides: overrides.set,
+                base_dir: scenario
+                    .as_deref()
+                    .map_or_else(|| out.clone(), |p| base_dir(Some(p))),
             };
             let outcome = run::run(&s, &source, &options)?;
             let m = &outcome.summary;
@@ -180,13 +273,114 @@ fn execute(command: Command) -> Result<bool, Error> {
                 e.closure_error,
                 e.max_abs_closure_error
             );
+            if let Some(f) = &m.flume {
+                print_flume(&m.stop_reason, f);
+            }
             if profile {
                 print!("stage times:\n{}", outcome.simulation.times);
             }
             println!(
-                "wrote {}/summary.json, energy.csv, bodies.csv",
-                out.display()
+                "wrote {}/summary.json, energy.csv, bodies.csv{}",
+                out.display(),
+                if m.flume.is_some() {
+                    ", front.csv, dam_force.csv"
+                } else {
+                    ""
+                }
             );
+            Ok(true)
+        }
+        Command::Settle {
+            scenario,
+            out,
+            quiet,
+            threads: _,
+            overrides,
+        } => {
+            let (s, source) = load(Some(&scenario), "", "", &overrides)?;
+            let options = RunOptions {
+                out_dir: None,
+                progress: !quiet && std::io::stderr().is_terminal(),
+                overrides: overrides.set,
+                base_dir: base_dir(Some(&scenario)),
+            };
+            let target = out
+                .or_else(|| {
+                    s.assembly
+                        .as_ref()
+                        .and_then(|a| a.settled.as_ref())
+                        .map(|p| options.base_dir.join(p))
+                })
+                .ok_or_else(|| {
+                    Error::Usage(format!(
+                        "{source}: give --out FILE or assembly.settled for the settled tank"
+                    ))
+                })?;
+            let tank = run::settle(&s, &source, &options)?;
+            tank.write(&target)?;
+            println!(
+                "settled {} bodies in {:.3} s simulated; wrote {}",
+                tank.bodies.len(),
+                tank.settle_time_s,
+                target.display()
+            );
+            Ok(true)
+        }
+        Command::Sweep {
+            scenarios,
+            out,
+            jobs,
+            set,
+        } => {
+            let files = sweep::scenario_files(&scenarios)?;
+            let (rows, failed) = sweep::sweep(&files, &out, jobs, &set)?;
+            print!("{}", table::csv(&rows));
+            eprintln!(
+                "sweep: {} of {} cases finished; wrote {}",
+                rows.len(),
+                files.len(),
+                out.join("sweep.csv").display()
+            );
+            for f in &failed {
+                eprintln!("sweep: failed: {f} (see its log in {})", out.display());
+            }
+            Ok(failed.is_empty())
+        }
+        Command::Fit { runs } => {
+            let rows = table::read_runs(&runs)?;
+            let mut by_shape: std::collections::BTreeMap<String, Vec<(f64, f64)>> =
+                Default::default();
+            let built =
+                |r: &table::RunRow| r.get("dam.built") == Some(&serde_json::Value::Bool(true));
+            for r in rows.iter().filter(|r| built(r)) {
+                if let (Some(b), Some(t)) =
+                    (r.number("dam.b_over_dmax"), r.number("trapping_efficiency"))
+                {
+                    by_shape.entry(r.shape()).or_default().push((b, t));
+                }
+            }
+            if by_shape.is_empty() {
+                return Err(Error::Usage(
+                    "no flume run with a dam among the runs given".into(),
+                ));
+            }
+            println!("T = a1 exp(-a2 b/d_max) + a3 (paper Eq. 13)");
+            for (shape, points) in &by_shape {
+                match fit::fit(points) {
+                    Some(f) => println!(
+                        "{shape}: a1 = {:.4}, a2 = {:.4}, a3 = {:.4} (rms {:.4}, {} runs)",
+                        f.a1, f.a2, f.a3, f.rms, f.points
+                    ),
+                    None => println!(
+                        "{shape}: {} runs; a fit needs three or more spacings",
+                        points.len()
+                    ),
+                }
+            }
+            Ok(true)
+        }
+        Command::Report { runs } => {
+            print!("{}", report::report(&table::read_runs(&runs)?));
             Ok(true)
         }
         Command::Check {

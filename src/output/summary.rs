@@ -2,6 +2,7 @@
 
 use super::Provenance;
 use crate::energy::EnergySample;
+use crate::measure::FlumeResults;
 use serde::Serialize;
 
 /// Energy terms as fractions of E_0 (paper Eq. 8-12).
@@ -80,4 +81,7 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// Bodies times steps per wall-clock second.
     pub particle_steps_per_second: f64,
+    /// What a flume run measured (REFERENCE.md section 4).
+    #[serde(flatten)]
+    pub flume: Option<FlumeResults>,
 }

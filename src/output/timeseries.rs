@@ -18,13 +18,23 @@ pub const ENERGY_COLUMNS: &str = "step,time_s,potential_j,kinetic_j,elastic_j,da
 damping_pc_j,friction_pp_j,friction_pc_j,closure_error,contacts";
 
 impl TimeSeries {
-    /// Writes the series to `path` with the provenance as comment lines at its head.
-    pub fn write_csv(&self, path: &Path, provenance: &Provenance) -> Result<(), Error> {
+    /// Writes the series to `path` with the provenance as comment lines at its head, and a
+    /// last column [t] = t / `time_unit` when a time unit (s) is given (flume runs).
+    pub fn write_csv(
+        &self,
+        path: &Path,
+        provenance: &Provenance,
+        time_unit: Option<f64>,
+    ) -> Result<(), Error> {
         let mut out = provenance.csv_header();
         out.push_str(ENERGY_COLUMNS);
-        out.push('\n');
+        out.push_str(if time_unit.is_some() {
+            ",t_star\n"
+        } else {
+            "\n"
+        });
         for r in &self.rows {
-            writeln!(
+            write!(
                 out,
                 "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{}",
                 r.step,
@@ -40,6 +50,10 @@ impl TimeSeries {
                 r.contacts
             )
             .expect("writing to a String cannot fail");
+            if let Some(u) = time_unit {
+                write!(out, ",{:e}", r.time / u).expect("writing to a String cannot fail");
+            }
+            out.push('\n');
         }
         write_atomically(path, out.as_bytes())
     }

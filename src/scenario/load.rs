@@ -4,10 +4,15 @@ use super::{validate::validate, Scenario, ScenarioError};
 use std::path::Path;
 
 /// Name under which the embedded default scenario reports errors and provenance.
-pub const DEFAULT_SCENARIO_NAME: &str = "<embedded scenarios/column-collapse.toml>";
+pub const DEFAULT_SCENARIO_NAME: &str = "<embedded scenarios/quick/a1-b3.toml>";
 
-/// The embedded default scenario: a small column of spheres and clumps collapsing.
-pub const DEFAULT_SCENARIO: &str = include_str!("../../scenarios/column-collapse.toml");
+/// The embedded default scenario of `slitflow run`: the quick flume case, 1000 spheres
+/// settled in the tank and released against a slit dam.
+pub const DEFAULT_SCENARIO: &str = include_str!("../../scenarios/quick/a1-b3.toml");
+
+/// A small column of spheres and clumps collapsing along a rough channel (the engine's test
+/// case).
+pub const COLUMN_COLLAPSE: &str = include_str!("../../scenarios/column-collapse.toml");
 
 /// Reads and validates the scenario file at `path`.
 pub fn load_file(path: &Path) -> Result<Scenario, ScenarioError> {

@@ -5,12 +5,16 @@
 //! every number a run used.
 
 mod error;
+mod flume;
 mod load;
 mod spec;
 mod validate;
+mod validate_flume;
 
 pub use error::ScenarioError;
+pub use flume::*;
 pub use load::{
-    load_file, parse_str, read_file, with_overrides, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME,
+    load_file, parse_str, read_file, with_overrides, COLUMN_COLLAPSE, DEFAULT_SCENARIO,
+    DEFAULT_SCENARIO_NAME,
 };
 pub use spec::*;

@@ -1,5 +1,6 @@
 //! The typed scenario. Units: m, s, kg, Pa, rad.
 
+use super::flume::{AssemblySpec, FlumeSpec};
 use serde::{Deserialize, Serialize};
 
 /// A whole run: time stepping, materials and their pair coefficients, bodies, static geometry
@@ -35,6 +36,13 @@ pub struct Scenario {
     /// Static geometry: planes, boxes and fixed spheres.
     #[serde(default)]
     pub walls: Vec<WallSpec>,
+    /// The paper's flume, built as walls beside `walls` (REFERENCE.md section 3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flume: Option<FlumeSpec>,
+    /// A granular assembly poured into the flume's tank, settled, then released
+    /// (REFERENCE.md section 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assembly: Option<AssemblySpec>,
 }
 
 /// Time stepping.

@@ -104,11 +104,13 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         known(&l.material, &at("material"))?;
         particle_materials.insert(l.material.as_str());
     }
-    let bodies = s.bodies.len() + s.lattices.iter().map(|l| l.len()).sum::<usize>();
+    let bodies = s.bodies.len()
+        + s.lattices.iter().map(|l| l.len()).sum::<usize>()
+        + s.assembly.as_ref().map_or(0, |a| a.count);
     v.ensure(
         bodies > 0,
         "bodies",
-        "the scenario has no bodies (no [[bodies]] and no [[lattices]])",
+        "the scenario has no bodies (no [[bodies]], [[lattices]] or [assembly])",
     )?;
 
     let mut wall_materials = BTreeSet::new();
@@ -143,6 +145,23 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         wall_materials.insert(w.material());
     }
 
+    if let Some(f) = &s.flume {
+        super::validate_flume::flume(&v, f, &known)?;
+        wall_materials.insert(f.bed_material.as_str());
+        wall_materials.insert(f.wall_material.as_str());
+    }
+    if let Some(a) = &s.assembly {
+        let flume = s.flume.as_ref().ok_or_else(|| {
+            ScenarioError::new(
+                file,
+                "assembly",
+                "an [assembly] is poured into a [flume]; the scenario has none",
+            )
+        })?;
+        super::validate_flume::assembly(&v, a, flume, &known)?;
+        particle_materials.insert(a.material.as_str());
+    }
+
     for a in &particle_materials {
         for b in particle_materials.iter().chain(&wall_materials) {
             v.ensure(
@@ -163,12 +182,12 @@ fn ordered<'a>(a: &'a str, b: &'a str) -> (&'a str, &'a str) {
     }
 }
 
-struct Checker<'a> {
-    file: &'a str,
+pub(super) struct Checker<'a> {
+    pub(super) file: &'a str,
 }
 
 impl Checker<'_> {
-    fn ensure(
+    pub(super) fn ensure(
         &self,
         ok: bool,
         field: &str,
@@ -181,7 +200,7 @@ impl Checker<'_> {
         }
     }
 
-    fn finite(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
+    pub(super) fn finite(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
         self.ensure(
             x.is_finite(),
             field,
@@ -189,7 +208,7 @@ impl Checker<'_> {
         )
     }
 
-    fn positive(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
+    pub(super) fn positive(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
         self.ensure(
             x > 0.0 && x.is_finite(),
             field,
@@ -197,7 +216,7 @@ impl Checker<'_> {
         )
     }
 
-    fn non_negative(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
+    pub(super) fn non_negative(&self, x: f64, field: &str) -> Result<(), ScenarioError> {
         self.ensure(
             x >= 0.0 && x.is_finite(),
             field,
@@ -224,7 +243,7 @@ impl Checker<'_> {
 
     /// Clump aspect ratio: 1 (a sphere) up to 2 (two spheres touching at one point); above 2
     /// the two spheres would not touch (REFERENCE.md section 2: s = 2 r (alpha - 1)).
-    fn alpha(&self, a: f64, field: &str) -> Result<(), ScenarioError> {
+    pub(super) fn alpha(&self, a: f64, field: &str) -> Result<(), ScenarioError> {
         self.ensure(
             (1.0..=2.0).contains(&a),
             field,

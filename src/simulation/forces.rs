@@ -195,8 +195,8 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
             force[b] += f;
             torque[b] += (pf.point - motion.position[b]).cross(&f);
         };
-        let pp = serial_pass(sphere_contacts, &pairs, &mut apply);
-        let pc = serial_pass(wall_contacts, &wall_pairs, &mut apply);
+        let pp = serial_pass(sphere_contacts, &pairs, &mut apply, None);
+        let pc = serial_pass(wall_contacts, &wall_pairs, &mut apply, Some(wall_forces));
         (pp, pc)
     } else {
         let pp = parallel_pass(sphere_contacts, pair_forces, &pairs);
@@ -228,16 +228,22 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
 }
 
 /// One thread: evaluates every candidate of `list` and applies each force at once with
-/// `apply(body, force, sign)`.
+/// `apply(body, force, sign)`; keeps every pair's force in `store` when given (the wall
+/// loads are read from it).
 fn serial_pass<G, R>(
     list: &mut ContactList,
     pass: &Pass<G, R>,
     apply: &mut impl FnMut(usize, &PairForce, f64),
+    mut store: Option<&mut Vec<PairForce>>,
 ) -> Totals
 where
     G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
     R: Fn(u32, u32) -> f64 + Sync,
 {
+    if let Some(out) = store.as_deref_mut() {
+        out.clear();
+        out.resize(list.len(), PairForce::default());
+    }
     let mut chunks = Vec::with_capacity(list.len().div_ceil(CHUNK));
     for (c, history) in list.history.chunks_mut(CHUNK).enumerate() {
         let mut chunk = Totals::default();
@@ -248,6 +254,9 @@ where
                 apply(pass.body(pair.0), &pf, 1.0);
                 if pass.with_partner {
                     apply(pass.body(pair.1), &pf, -1.0);
+                }
+                if let Some(out) = store.as_deref_mut() {
+                    out[k] = pf;
                 }
             }
         }
@@ -284,6 +293,18 @@ where
         })
         .collect::<Vec<Totals>>();
     add_in_order(partials)
+}
+
+/// The force the spheres exert on each wall of `walls` this step, N (minus the sum of the
+/// forces the wall's contacts put on the spheres; paper Eq. 6-7 through the contact law).
+pub(super) fn wall_loads(sim: &Simulation, walls: &[usize]) -> Vec<Vec3> {
+    let mut loads = vec![Vec3::zeros(); walls.len()];
+    for (pair, pf) in sim.wall_contacts.pairs.iter().zip(&sim.wall_forces) {
+        if let Some(i) = walls.iter().position(|&w| w == pair.1 as usize) {
+            loads[i] -= pf.force;
+        }
+    }
+    loads
 }
 
 /// Sets every body's force and torque (about its centre of mass) to the sum of its pairs'.

@@ -8,7 +8,7 @@ pub mod step;
 pub use profile::StageTimes;
 
 use crate::assembly;
-use crate::body::{BodySet, SphereSet};
+use crate::body::{BodySet, BodyTemplate, SphereSet};
 use crate::contact::incidence::Incidence;
 use crate::contact::ContactList;
 use crate::detection::{BvhSearch, Detector, GridSearch, Search, SkinTracker};
@@ -18,7 +18,7 @@ use crate::engine::rapier::RapierModel;
 use crate::geometry::Wall;
 use crate::material::MaterialTable;
 use crate::math::Vec3;
-use crate::scenario::{EngineKind, GuardSpec, Scenario};
+use crate::scenario::{EngineKind, GuardSpec, Scenario, WallSpec};
 use forces::{Deepest, PairForce};
 
 /// Everything one run advances.
@@ -58,14 +58,26 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Builds the run described by a validated scenario, on the engine it names.
+    /// Builds the run described by a validated scenario, on the engine it names: its
+    /// `[[bodies]]` and `[[lattices]]` among its `[[walls]]`.
     pub fn new(scenario: &Scenario) -> Self {
         let materials = MaterialTable::from_scenario(scenario);
         let templates = assembly::templates(scenario, &materials);
+        Self::with_layout(scenario, templates, scenario.walls.clone())
+    }
+
+    /// Builds the run of a validated scenario with the bodies `templates` among `walls`
+    /// instead of the scenario's own (a flume run: the scenario's walls and the flume's).
+    pub fn with_layout(
+        scenario: &Scenario,
+        templates: Vec<BodyTemplate>,
+        walls: Vec<WallSpec>,
+    ) -> Self {
+        let materials = MaterialTable::from_scenario(scenario);
         let skin = SkinTracker::new(scenario.detection.skin);
         let (rapier, (bodies, spheres), search) = match scenario.simulation.engine {
             EngineKind::Rapier => {
-                let model = RapierModel::build(&templates, &scenario.walls);
+                let model = RapierModel::build(&templates, &walls);
                 let state = model.flat_state(&templates);
                 (Some(model), state, Search::Bvh(BvhSearch::default()))
             }
@@ -75,8 +87,7 @@ impl Simulation {
                 Search::Grid(GridSearch::default()),
             ),
         };
-        let walls = scenario
-            .walls
+        let walls = walls
             .iter()
             .map(|w| Wall::from_spec(w, &materials))
             .collect();
@@ -115,6 +126,13 @@ impl Simulation {
     /// Number of candidate-list rebuilds so far.
     pub fn rebuilds(&self) -> u64 {
         self.detector.tracker.rebuilds()
+    }
+
+    /// The force the bodies exert on each wall of `walls` (indices into [`Simulation::walls`])
+    /// at this step, N.
+    pub fn wall_loads(&mut self, walls: &[usize]) -> Vec<Vec3> {
+        self.evaluate();
+        forces::wall_loads(self, walls)
     }
 
     /// Brings the Rapier bodies up to date with the flat state and returns them (`None` on

@@ -1,0 +1,81 @@
+//! The flow front and the gauge upstream of the dam (REFERENCE.md section 4): front position,
+//! and the velocity and depth of the flow at the gauge, from which F_r = v / sqrt(g h cos
+//! theta) and I = F_r d / h.
+
+use crate::flume::{BedPosition, Flume};
+use crate::math::Vec3;
+
+/// The front, m: the bed coordinate of the leading edge (centre plus bounding `radius`) of
+/// the body at which the mass ahead reaches `fraction` of the total.
+pub fn position(beds: &[BedPosition], mass: &[f64], radius: &[f64], fraction: f64) -> f64 {
+    let edge = |i: usize| beds[i].s + radius[i];
+    let mut order: Vec<usize> = (0..beds.len()).collect();
+    order.sort_by(|&a, &b| edge(b).total_cmp(&edge(a)));
+    let target = fraction * mass.iter().sum::<f64>();
+    let mut ahead = 0.0;
+    for &i in &order {
+        ahead += mass[i];
+        if ahead >= target {
+            return edge(i);
+        }
+    }
+    order.last().map_or(0.0, |&i| edge(i))
+}
+
+/// The flow in the gauge window at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct GaugeReading {
+    /// Mass-weighted mean velocity along the bed of the bodies in the window, m/s.
+    pub velocity: f64,
+    /// Flow depth h, m: the q-quantile of the heights of the bodies' centres above the
+    /// roughness layer, over q (for a layer of uniform density, the q-quantile of the heights
+    /// in it is q h; q = 0.5 reads twice the median, which a few bouncing grains do not move).
+    pub depth: f64,
+    /// Bodies in the window.
+    pub bodies: usize,
+}
+
+/// The window [s_lo, s_hi] (m) of the gauge and how depth is read in it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gauge {
+    /// Upstream end, m.
+    pub s_lo: f64,
+    /// Downstream end, m.
+    pub s_hi: f64,
+    /// Quantile q of the bodies' centre heights that is q h (see [`GaugeReading::depth`]).
+    pub depth_quantile: f64,
+}
+
+impl Gauge {
+    /// Reads the flow of bodies at `beds` with velocities `velocity` (m/s) and masses `mass`
+    /// (kg).
+    pub fn read(
+        &self,
+        flume: &Flume,
+        beds: &[BedPosition],
+        velocity: &[Vec3],
+        mass: &[f64],
+    ) -> GaugeReading {
+        let tangent = flume.tangent(0.5 * (self.s_lo + self.s_hi));
+        let (mut momentum, mut total) = (0.0, 0.0);
+        let mut heights = Vec::new();
+        for (i, b) in beds.iter().enumerate() {
+            if b.s >= self.s_lo && b.s <= self.s_hi {
+                momentum += mass[i] * velocity[i].dot(&tangent);
+                total += mass[i];
+                heights.push(b.h - flume.roughness_top(b.section));
+            }
+        }
+        if heights.is_empty() {
+            return GaugeReading::default();
+        }
+        heights.sort_by(f64::total_cmp);
+        let q = self.depth_quantile;
+        let k = ((q * heights.len() as f64).ceil() as usize).clamp(1, heights.len());
+        GaugeReading {
+            velocity: momentum / total,
+            depth: heights[k - 1].max(0.0) / q,
+            bodies: heights.len(),
+        }
+    }
+}

@@ -1,0 +1,231 @@
+//! A flume run (REFERENCE.md sections 2-4): the settled tank (read from its file, or poured
+//! and settled now and written there), then the release: the gate goes, the flow runs down to
+//! the dam and the run ends at rest or at the scenario's duration.
+
+use super::time_loop::{self, Plan, Rest};
+use super::{announce, checked, Context, FlumeEnd, RunOptions, RunOutcome};
+use crate::assembly::{self, pour, shape, SettledTank};
+use crate::body::BodyTemplate;
+use crate::error::Error;
+use crate::flume::Flume;
+use crate::material::MaterialTable;
+use crate::math::Vec3;
+use crate::measure::{FlumeMonitor, RestDetector};
+use crate::output::Provenance;
+use crate::scenario::{Scenario, WallSpec};
+use crate::simulation::Simulation;
+
+/// What a flume run is built from.
+pub struct Layout {
+    /// The bodies.
+    pub templates: Vec<BodyTemplate>,
+    /// The scenario's walls, then the flume's.
+    pub walls: Vec<WallSpec>,
+    /// Indices of the dam posts among the walls.
+    pub posts: Vec<usize>,
+}
+
+/// The bodies and walls of a flume scenario. With a settled `tank` (or without an
+/// `[assembly]`) the gate goes at `flume.tank.gate_removed_at`; without one, the assembly is
+/// poured into the tank and the gate stays.
+pub fn layout(scenario: &Scenario, tank: Option<&SettledTank>) -> Result<Layout, Error> {
+    let spec = spec_of(scenario);
+    let flume = Flume::new(spec);
+    let materials = MaterialTable::from_scenario(scenario);
+    let mut templates = assembly::templates(scenario, &materials);
+    let pouring = tank.is_none() && scenario.assembly.is_some();
+    if let Some(t) = tank {
+        templates.extend(t.templates(&materials, &flume.point(0.0, 0.0, 0.0)));
+    } else if let Some(a) = &scenario.assembly {
+        let material = materials.id(&a.material);
+        let density = materials.get(material).density;
+        let poured = pour(&flume, a, material, density, scenario.simulation.seed)
+            .map_err(|e| Error::Usage(format!("assembly: {e}")))?;
+        templates.extend(poured);
+    }
+    let built = flume.walls((!pouring).then_some(spec.tank.gate_removed_at));
+    let offset = scenario.walls.len();
+    let mut walls = scenario.walls.clone();
+    walls.extend(built.specs);
+    Ok(Layout {
+        templates,
+        walls,
+        posts: built.posts.iter().map(|p| p + offset).collect(),
+    })
+}
+
+/// The flume of a flume scenario (an assembly comes with a flume: validated).
+fn spec_of(scenario: &Scenario) -> &crate::scenario::FlumeSpec {
+    scenario.flume.as_ref().expect("a flume scenario")
+}
+
+/// Pours the scenario's assembly into the tank and settles it with the gate closed, until
+/// E_k / E_p stays below `assembly.settle.threshold` for `assembly.settle.hold`. Clumps are
+/// made as the paper made them (REFERENCE.md section 2): the spheres settle first, then each
+/// is replaced in place by its clump and the tank settles again.
+pub fn settle(
+    scenario: &Scenario,
+    source: &str,
+    options: &RunOptions,
+) -> Result<SettledTank, Error> {
+    let a = scenario
+        .assembly
+        .as_ref()
+        .ok_or_else(|| Error::Usage(format!("{source}: has no [assembly] to settle")))?;
+    let Layout {
+        mut templates,
+        walls,
+        ..
+    } = layout(scenario, None)?;
+    let own = templates.len() - assembly::modelled_count(a, &Flume::new(spec_of(scenario)));
+    let phases = if a.alphas.iter().all(|&x| x == 1.0) {
+        1
+    } else {
+        2
+    };
+    let dt = scenario.simulation.dt;
+    let mut time = 0.0;
+    for phase in 0..phases {
+        if phase == 1 {
+            shape(&mut templates[own..], &a.alphas, scenario.simulation.seed);
+        }
+        let mut sim = Simulation::with_layout(scenario, templates.clone(), walls.clone());
+        let contact = checked(&sim, scenario)?;
+        announce(&sim, &contact);
+        eprintln!(
+            "slitflow: settling {}{} in the tank, gate closed",
+            if a.name.is_empty() {
+                "the assembly"
+            } else {
+                &a.name
+            },
+            match (phases, phase) {
+                (1, _) => "",
+                (_, 0) => " as spheres first",
+                _ => " with its clumps in place of the spheres",
+            }
+        );
+        let ratio = |r: &crate::energy::EnergySample, _: f64| r.kinetic / r.potential;
+        let end = time_loop::run(
+            &mut sim,
+            Plan {
+                steps: (a.settle.max_time / dt).round() as u64,
+                every: ((scenario.output.interval / dt).round() as u64).max(1),
+                progress: options.progress,
+                rest: Some(Rest {
+                    detector: RestDetector::new(a.settle.threshold, a.settle.hold),
+                    ratio: &ratio,
+                }),
+                monitor: None,
+            },
+        );
+        if let Some(e) = end.failure {
+            return Err(e);
+        }
+        let last = end
+            .series
+            .rows
+            .last()
+            .expect("the loop samples the final state");
+        if !end.at_rest {
+            return Err(Error::Settle(format!(
+                "the tank did not settle within assembly.settle.max_time = {} s: E_k / E_p = \
+                 {:.2e} at the end, above assembly.settle.threshold = {}",
+                a.settle.max_time,
+                last.kinetic / last.potential,
+                a.settle.threshold
+            )));
+        }
+        time += sim.time();
+        for (t, i) in templates.iter_mut().zip(0..) {
+            t.position = sim.bodies.position[i];
+            t.velocity = Vec3::zeros();
+            t.angular_velocity = Vec3::zeros();
+        }
+        if phase + 1 == phases {
+            let materials = MaterialTable::from_scenario(scenario);
+            let provenance = Provenance::new(scenario, source, &options.overrides);
+            return Ok(SettledTank::new(
+                &provenance,
+                (&templates[own..], own),
+                &sim.bodies,
+                &sim.spheres,
+                &materials,
+                &Flume::new(spec_of(scenario)).point(0.0, 0.0, 0.0),
+                time,
+            ));
+        }
+    }
+    unreachable!("the last phase returns")
+}
+
+/// The settled tank of the scenario's assembly: read from `assembly.settled` when that file
+/// exists, else settled now (and written there when a path is given).
+fn settled_tank(cx: &Context) -> Result<SettledTank, Error> {
+    let a = cx
+        .scenario
+        .assembly
+        .as_ref()
+        .expect("called with an assembly");
+    let path = a.settled.as_ref().map(|p| cx.options.base_dir.join(p));
+    if let Some(p) = path.as_ref().filter(|p| p.exists()) {
+        eprintln!("slitflow: settled tank from {}", p.display());
+        return SettledTank::read(p, cx.scenario);
+    }
+    let tank = settle(cx.scenario, cx.source, cx.options)?;
+    if let Some(p) = &path {
+        tank.write(p)?;
+        eprintln!("slitflow: wrote the settled tank to {}", p.display());
+    }
+    Ok(tank)
+}
+
+/// Releases the flow and runs it to rest (or the scenario's duration), measuring it.
+pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
+    let scenario = cx.scenario;
+    let spec = spec_of(scenario);
+    let tank = match &scenario.assembly {
+        Some(_) => Some(settled_tank(cx)?),
+        None => None,
+    };
+    let Layout {
+        templates,
+        walls,
+        posts,
+    } = layout(scenario, tank.as_ref())?;
+    let radius = templates.iter().map(|t| t.shape.replaced_radius).collect();
+    let mut sim = Simulation::with_layout(scenario, templates, walls);
+    let contact = checked(&sim, scenario)?;
+    announce(&sim, &contact);
+    let diameters = sim
+        .spheres
+        .radius
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &r| {
+            (lo.min(2.0 * r), hi.max(2.0 * r))
+        });
+    let gravity = Vec3::from(scenario.simulation.gravity).norm();
+    let mut monitor = FlumeMonitor::new(Flume::new(spec), radius, diameters, gravity, posts);
+    let dt = scenario.simulation.dt;
+    let ratio = |r: &crate::energy::EnergySample, e0: f64| r.kinetic / e0;
+    let mut plan = super::plan(scenario, cx.options);
+    plan.rest = Some(Rest {
+        detector: RestDetector::new(spec.rest.threshold, spec.rest.hold),
+        ratio: &ratio,
+    });
+    let every = ((spec.measure.interval / dt).round() as u64).max(1);
+    plan.monitor = Some((&mut monitor, every));
+    let end = time_loop::run(&mut sim, plan);
+    let results = monitor.results(&end.series, &sim.bodies.mass);
+    let stop_reason = if end.at_rest { "at_rest" } else { "max_time" };
+    cx.finish(
+        sim,
+        &contact,
+        end,
+        Some(FlumeEnd {
+            results,
+            monitor: &monitor,
+            stop_reason,
+        }),
+    )
+}

@@ -1,0 +1,184 @@
+//! Running a scenario to its end: a plain run for its duration, or a flume run (pour, settle,
+//! release, run to rest), and the files each writes.
+
+mod files;
+mod flume;
+pub mod time_loop;
+
+pub use flume::{layout, settle, Layout};
+
+use crate::error::Error;
+use crate::measure::{FlumeMonitor, FlumeResults};
+use crate::output::{EnergyFractions, Provenance, Summary, TimeSeries};
+use crate::scenario::Scenario;
+use crate::simulation::Simulation;
+use crate::timestep::{self, ContactTime};
+use std::path::PathBuf;
+use time_loop::{LoopEnd, Plan};
+
+/// How to run.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Folder for the output files; nothing is written if `None`.
+    pub out_dir: Option<PathBuf>,
+    /// Show a progress bar on a terminal once the run has taken a few seconds.
+    pub progress: bool,
+    /// The `--set` overrides applied to the scenario, recorded in the provenance.
+    pub overrides: Vec<String>,
+    /// Folder that relative paths of the scenario (`assembly.settled`) are taken from: the
+    /// scenario file's, or the output folder for the embedded scenario.
+    pub base_dir: PathBuf,
+}
+
+/// A finished run.
+pub struct RunOutcome {
+    /// The summary (as written to `summary.json`).
+    pub summary: Summary,
+    /// The energy time series (as written to `energy.csv`).
+    pub series: TimeSeries,
+    /// The final state.
+    pub simulation: Simulation,
+}
+
+/// Builds the simulation of a validated scenario (for a flume with an assembly: the poured,
+/// unsettled tank) and checks its time step against the shortest contact.
+pub fn prepare(scenario: &Scenario) -> Result<(Simulation, ContactTime), Error> {
+    let sim = match &scenario.flume {
+        Some(_) => {
+            let l = layout(scenario, None)?;
+            Simulation::with_layout(scenario, l.templates, l.walls)
+        }
+        None => Simulation::new(scenario),
+    };
+    let contact = checked(&sim, scenario)?;
+    Ok((sim, contact))
+}
+
+/// The shortest contact of `sim`, checked against the scenario's time step.
+fn checked(sim: &Simulation, scenario: &Scenario) -> Result<ContactTime, Error> {
+    let contact = timestep::shortest_contact(sim)
+        .ok_or_else(|| Error::Usage("the scenario has no spheres".into()))?;
+    timestep::check(&scenario.simulation, &contact)?;
+    Ok(contact)
+}
+
+/// Runs `scenario` (read from `source`). A run that goes unstable stops there, still writes
+/// its outputs (the summary's `stop_reason` says why, `bodies.csv` holds the state at that
+/// step) and returns the error.
+pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<RunOutcome, Error> {
+    let cx = Context {
+        scenario,
+        source,
+        options,
+    };
+    if scenario.flume.is_some() {
+        return flume::run(&cx);
+    }
+    let (mut sim, contact) = prepare(scenario)?;
+    announce(&sim, &contact);
+    let end = time_loop::run(&mut sim, plan(scenario, options));
+    cx.finish(sim, &contact, end, None)
+}
+
+/// A run's scenario, where it came from, and how it runs.
+struct Context<'a> {
+    scenario: &'a Scenario,
+    source: &'a str,
+    options: &'a RunOptions,
+}
+
+/// What a flume run adds to its outputs.
+struct FlumeEnd<'a> {
+    results: FlumeResults,
+    monitor: &'a FlumeMonitor,
+    stop_reason: &'static str,
+}
+
+/// The plan of a run for the scenario's duration, without rest or measurements.
+fn plan<'a>(scenario: &Scenario, options: &RunOptions) -> Plan<'a> {
+    let dt = scenario.simulation.dt;
+    Plan {
+        steps: (scenario.simulation.duration / dt).round() as u64,
+        every: ((scenario.output.interval / dt).round() as u64).max(1),
+        progress: options.progress,
+        rest: None,
+        monitor: None,
+    }
+}
+
+fn announce(sim: &Simulation, contact: &ContactTime) {
+    eprintln!(
+        "slitflow: {} bodies, {} spheres; shortest contact t_c = {:.3e} s, dt / t_c = {:.4} ({})",
+        sim.bodies.len(),
+        sim.spheres.len(),
+        contact.t_c,
+        contact.dt_over_tc,
+        contact.pair
+    );
+}
+
+impl Context<'_> {
+    /// Writes the outputs of a finished loop and returns the outcome, or the instability that
+    /// stopped it.
+    fn finish(
+        &self,
+        mut sim: Simulation,
+        contact: &ContactTime,
+        end: LoopEnd,
+        flume: Option<FlumeEnd>,
+    ) -> Result<RunOutcome, Error> {
+        let (scenario, source, options) = (self.scenario, self.source, self.options);
+        let last = *end
+            .series
+            .rows
+            .last()
+            .expect("the loop samples the final state");
+        let e0 = sim.ledger.e0.unwrap_or(last.total());
+        let worst = end
+            .series
+            .rows
+            .iter()
+            .map(|r| r.closure_error.abs())
+            .fold(0.0, f64::max);
+        let stop_reason = match (&end.failure, &flume) {
+            (Some(e), _) => e.to_string(),
+            (None, Some(f)) => f.stop_reason.to_owned(),
+            (None, None) => "completed".to_owned(),
+        };
+        let (results, monitor) = match flume {
+            Some(f) => (Some(f.results), Some(f.monitor)),
+            None => (None, None),
+        };
+        let summary = Summary {
+            provenance: Provenance::new(scenario, source, &options.overrides),
+            stop_reason,
+            steps: sim.step,
+            sim_time_s: sim.time(),
+            bodies: sim.bodies.len(),
+            spheres: sim.spheres.len(),
+            total_mass_kg: sim.bodies.total_mass(),
+            e0_j: e0,
+            energy: EnergyFractions::new(&last, e0, worst),
+            contact_duration_s: contact.t_c,
+            dt_over_contact_duration: contact.dt_over_tc,
+            contacts: last.contacts,
+            candidate_pairs: sim.sphere_contacts.len() + sim.wall_contacts.len(),
+            neighbour_rebuilds: sim.rebuilds(),
+            wall_time_s: end.wall_time,
+            particle_steps_per_second: sim.bodies.len() as f64 * sim.step as f64
+                / end.wall_time.max(1e-9),
+            flume: results,
+        };
+        if let Some(dir) = &options.out_dir {
+            files::write(dir, &summary, &end.series, &mut sim, monitor)?;
+        }
+        if let Some(e) = end.failure {
+            return Err(e);
+        }
+        Ok(RunOutcome {
+            summary,
+            series: end.series,
+            simulation: sim,
+        })
+    }
+}

@@ -1,0 +1,110 @@
+//! The time loop shared by every kind of run: steps, energy samples at the output interval,
+//! the flume's measure stage, the rest criterion and the progress bar.
+
+use crate::energy::EnergySample;
+use crate::error::Error;
+use crate::measure::{FlumeMonitor, RestDetector};
+use crate::output::TimeSeries;
+use crate::simulation::Simulation;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::time::{Duration, Instant};
+
+/// When a run counts as at rest: a detector and the ratio it watches.
+pub struct Rest<'a> {
+    /// The detector.
+    pub detector: RestDetector,
+    /// The watched ratio of a sample and E_0 (J), for example E_k / E_0.
+    pub ratio: &'a dyn Fn(&EnergySample, f64) -> f64,
+}
+
+/// What to do while stepping.
+pub struct Plan<'a> {
+    /// Largest number of steps.
+    pub steps: u64,
+    /// Steps between two energy samples.
+    pub every: u64,
+    /// Show a progress bar once the run has taken a few seconds.
+    pub progress: bool,
+    /// Stop early at rest.
+    pub rest: Option<Rest<'a>>,
+    /// The flume's measure stage and the steps between two calls.
+    pub monitor: Option<(&'a mut FlumeMonitor, u64)>,
+}
+
+/// How the loop ended.
+pub struct LoopEnd {
+    /// The energy samples, the last at the final state.
+    pub series: TimeSeries,
+    /// The instability that stopped the run, if any.
+    pub failure: Option<Error>,
+    /// True when the rest criterion stopped it.
+    pub at_rest: bool,
+    /// Wall-clock time of the loop, s.
+    pub wall_time: f64,
+}
+
+/// Steps `sim` by `plan`.
+pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
+    let mut series = TimeSeries::default();
+    let start = Instant::now();
+    let mut bar: Option<ProgressBar> = None;
+    let (mut failure, mut at_rest) = (None, false);
+    for n in 0..plan.steps {
+        if let Some((monitor, every)) = plan.monitor.as_mut() {
+            if n % *every == 0 {
+                let t = sim.time();
+                monitor.observe(sim, t);
+            }
+        }
+        if n % plan.every == 0 {
+            let row = sim.sample();
+            series.rows.push(row);
+            if let Some(rest) = plan.rest.as_mut() {
+                let e0 = sim.ledger.e0.unwrap_or(row.total());
+                if rest.detector.at_rest(row.time, (rest.ratio)(&row, e0)) {
+                    at_rest = true;
+                    break;
+                }
+            }
+        }
+        if let Err(e) = sim.advance() {
+            failure = Some(e);
+            break;
+        }
+        if plan.progress && n % 200 == 0 {
+            update_progress(&mut bar, start, n, plan.steps, sim.time());
+        }
+    }
+    if !at_rest {
+        if let Some((monitor, _)) = plan.monitor.as_mut() {
+            let t = sim.time();
+            monitor.observe(sim, t);
+        }
+        series.rows.push(sim.sample());
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    LoopEnd {
+        series,
+        failure,
+        at_rest,
+        wall_time: start.elapsed().as_secs_f64(),
+    }
+}
+
+fn update_progress(bar: &mut Option<ProgressBar>, start: Instant, n: u64, steps: u64, t: f64) {
+    if bar.is_none() && start.elapsed() > Duration::from_secs(3) {
+        let b = ProgressBar::new(steps);
+        b.set_style(
+            ProgressStyle::with_template("{bar:30} step {pos}/{len}  {msg}  ETA {eta}")
+                .expect("the template is valid"),
+        );
+        *bar = Some(b);
+    }
+    if let Some(b) = bar {
+        b.set_position(n);
+        let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        b.set_message(format!("t = {t:.4} s  {rate:.0} steps/s"));
+    }
+}

@@ -1,0 +1,179 @@
+//! End to end on the quick flume (scenarios/quick/a1-b3.toml): one settled tank released
+//! against a closed dam taller than the flow, past no dam, and through slits.
+//!
+//! Regression pinned here: a grain bouncing off a closed dam touches it for under one
+//! measurement interval, so the front's arrival is read within `arrival_gap` of the face.
+
+use slitflow::run::{self, RunOptions};
+use slitflow::scenario::{self, Scenario};
+use std::path::Path;
+
+const QUICK: &str = include_str!("../scenarios/quick/a1-b3.toml");
+
+/// The quick case with `overrides`, released for 2 s ([t] = 7.3): past the impact and the
+/// pile-up, most of the way to rest.
+fn quick(overrides: &[&str]) -> Scenario {
+    let mut all = vec!["simulation.duration=2.0"];
+    all.extend_from_slice(overrides);
+    let all: Vec<String> = all.iter().map(|s| s.to_string()).collect();
+    let text = scenario::with_overrides(QUICK, "quick", &all).unwrap();
+    scenario::parse_str(&text, "quick").unwrap()
+}
+
+/// The release of `s` from the settled `tank` (settled now when `None`), writing its files
+/// into `out` when given.
+fn release(s: &Scenario, tank: Option<&Path>, out: Option<&Path>) -> slitflow::output::Summary {
+    let mut s = s.clone();
+    s.assembly.as_mut().unwrap().settled = tank.map(|t| t.display().to_string());
+    let options = RunOptions {
+        base_dir: ".".into(),
+        out_dir: out.map(Path::to_path_buf),
+        ..RunOptions::default()
+    };
+    run::run(&s, "quick", &options).unwrap().summary
+}
+
+#[test]
+fn settled_tank_is_reused_and_trapping_follows_the_dam() {
+    let dir = std::env::temp_dir().join(format!("slitflow-flume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tank = dir.join("tank.json");
+    let base = quick(&[]);
+    let settled = run::settle(&base, "quick", &RunOptions::default()).unwrap();
+    settled.write(&tank).unwrap();
+    assert_eq!(settled.bodies.len(), 1000);
+
+    let closed = release(
+        &quick(&["flume.dam.b_over_dmax=0.0", "flume.dam.height=1.0"]),
+        Some(&tank),
+        None,
+    );
+    // Without a dam, on a smooth bed steeper than its friction angle (tan 10 deg), no grain
+    // can stop above the measuring section. (Roughness spheres even of 1 mm radius hold a
+    // 20 mm grain on 30 deg: the contact normal leans 35 deg from the bed's.)
+    let open = release(
+        &quick(&[
+            "flume.dam.built=false",
+            "flume.downstream.angle_deg=20.0",
+            "flume.roughness.flume_radius=0.0",
+        ]),
+        None,
+        None,
+    );
+    let out = dir.join("slits");
+    let slits = release(
+        &quick(&["flume.dam.b_over_dmax=3.0"]),
+        Some(&tank),
+        Some(&out),
+    );
+    for (name, s) in [("closed", &closed), ("no dam", &open), ("slits", &slits)] {
+        let f = s.flume.as_ref().unwrap();
+        let t = f.trapping.unwrap();
+        eprintln!(
+            "{name}: stop {} T {:.4} through {:.4} over {:.4} closure {:.2e} front {:?}",
+            s.stop_reason,
+            t.trapping_efficiency,
+            t.passed_through_slits,
+            t.overtopped,
+            s.energy.max_abs_closure_error,
+            f.front
+        );
+        assert!(
+            s.energy.max_abs_closure_error < 0.01,
+            "{name}: energy closure {}",
+            s.energy.max_abs_closure_error
+        );
+        assert!(
+            (t.trapping_efficiency + t.passed_through_slits + t.overtopped - 1.0).abs() < 1e-12
+        );
+        assert!(f.front.is_some(), "{name}: the front reached the dam");
+    }
+    let t = |s: &slitflow::output::Summary| s.flume.as_ref().unwrap().trapping.unwrap();
+    assert_eq!(
+        t(&closed).trapping_efficiency,
+        1.0,
+        "a closed dam taller than the flow keeps all"
+    );
+    assert_eq!(
+        t(&open).trapping_efficiency,
+        0.0,
+        "without a dam everything passes"
+    );
+    let ts = t(&slits);
+    assert!(
+        ts.trapping_efficiency > 0.05 && ts.trapping_efficiency < 0.95,
+        "slits keep part: {ts:?}"
+    );
+    assert!(ts.passed_through_slits > 0.0);
+    let c = closed.flume.as_ref().unwrap();
+    assert!(c.dam_force_peak_n.unwrap() > 0.0);
+    let (tc, ts) = (
+        c.front.unwrap().arrival_t_star,
+        slits.flume.as_ref().unwrap().front.unwrap().arrival_t_star,
+    );
+    assert!(
+        (tc - ts).abs() < 0.02,
+        "the front reaches either dam at the same [t]: {tc} and {ts}"
+    );
+    files_of_a_flume_run(&out, &slits);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The files of the slit case: provenance at the head of every CSV, the time series of the
+/// front and the dam force, [t] beside seconds, portions in the final state, and the report.
+fn files_of_a_flume_run(out: &Path, summary: &slitflow::output::Summary) {
+    let f = summary.flume.as_ref().unwrap();
+    for name in ["energy.csv", "front.csv", "dam_force.csv", "bodies.csv"] {
+        let text = std::fs::read_to_string(out.join(name)).unwrap();
+        assert!(
+            text.starts_with("# slitflow "),
+            "{name} carries the provenance"
+        );
+        let header = text.lines().find(|l| !l.starts_with('#')).unwrap();
+        let rows = text.lines().filter(|l| !l.starts_with('#')).count() - 1;
+        match name {
+            "energy.csv" => assert!(header.ends_with(",t_star")),
+            "front.csv" | "dam_force.csv" => {
+                assert!(header.starts_with("time_s,t_star"));
+                // One row every millisecond of the 2 s release, and the final state.
+                assert!(rows >= 2000, "{name}: {rows} rows");
+            }
+            _ => {
+                assert!(header.ends_with(",portion"));
+                let mut count = [0; 6];
+                for l in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+                    count[l.rsplit(',').next().unwrap().parse::<usize>().unwrap()] += 1;
+                }
+                assert_eq!(
+                    count,
+                    [0, 200, 200, 200, 200, 200],
+                    "five portions of equal count"
+                );
+            }
+        }
+    }
+    let force = std::fs::read_to_string(out.join("dam_force.csv")).unwrap();
+    let peak = force
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert_eq!(
+        Some(peak),
+        f.dam_force_peak_n,
+        "the summary's peak is the series' peak"
+    );
+    assert_eq!(f.post_force_peak_n.len(), 3);
+    let passed = f.portions_passed.as_ref().unwrap();
+    assert!(
+        passed[0] > passed[4],
+        "the front portion passes more than the tail: {passed:?}"
+    );
+    let rows = slitflow::study::table::read_runs(&[out.to_path_buf()]).unwrap();
+    let report = slitflow::study::report::report(&rows);
+    assert!(
+        report.contains("front velocity at the dam") && report.contains("trapping efficiency"),
+        "{report}"
+    );
+}
