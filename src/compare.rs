@@ -9,8 +9,27 @@ use crate::error::Error;
 use serde::Deserialize;
 use std::path::Path;
 
-/// The tolerance table kept in the repository (`tolerances.toml`).
+/// The tolerance table kept in the repository for plain runs (`tolerances.toml`, from the
+/// seed spread of the 2000-body collapse).
 pub const DEFAULT_TOLERANCES: &str = include_str!("../tolerances.toml");
+
+/// The tolerance table for flume runs (`tolerances-flume.toml`, from the seed spread of the
+/// quick flume).
+pub const FLUME_TOLERANCES: &str = include_str!("../tolerances-flume.toml");
+
+/// The repository's table for the run in folder `run` (name, text): the flume table when its
+/// summary is a flume run's, else the plain one.
+pub fn repository_table(run: &Path) -> (&'static str, &'static str) {
+    let flume = std::fs::read_to_string(run.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|v| v.get("model").is_some());
+    if flume {
+        ("tolerances-flume.toml", FLUME_TOLERANCES)
+    } else {
+        ("tolerances.toml", DEFAULT_TOLERANCES)
+    }
+}
 
 /// How a difference is judged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

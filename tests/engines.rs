@@ -170,6 +170,41 @@ fn sphere_against_a_box_edge_agrees() {
     assert!(agree(&text, 150_000, SCALES) > 100);
 }
 
+#[test]
+fn sphere_running_over_roughness_on_a_tilted_base_agrees() {
+    // The flume's bed: a base box tilted 0.5 rad about y under a row of fixed 10 mm spheres.
+    let (sin, cos) = 0.5f64.sin_cos();
+    let at = |u: f64, h: f64| [u * cos + h * sin, 0.0, -u * sin + h * cos];
+    // Damping ratio 0.3, so the grains keep touching the bed instead of bouncing off it.
+    let mut text = format!(
+        "[simulation]\ndt = 1e-5\nduration = 1.0\n{}",
+        paper_materials(0.577, 0.577, 0.3)
+    );
+    text += &format!(
+        "[[walls]]\nshape = \"box\"\ncenter = {:?}\nhalf_extents = [0.5, 0.2, 0.05]\n\
+         rotation = [0.0, 0.5, 0.0]\nmaterial = \"wall\"\n",
+        at(0.0, -0.05)
+    );
+    for i in 0..20 {
+        text += &format!(
+            "[[walls]]\nshape = \"sphere\"\ncenter = {:?}\nradius = 0.01\nmaterial = \"wall\"\n",
+            at(-0.2 + 0.02 * i as f64, 0.01)
+        );
+    }
+    text += &body(0.012, 1.0, at(-0.25, 0.01199), [0.0, 0.0, 0.0], "");
+    text += &body(
+        0.012,
+        1.5,
+        at(-0.3, 0.012),
+        [0.0, 0.0, 0.0],
+        "axis = [1.0, 0.3, 0.2]\n",
+    );
+    // Each impact on a roughness sphere amplifies rounding differences (the grain's path is
+    // chaotic); over 15,000 steps they stay below 1e-9.
+    let n = agree(&text, 15_000, SCALES);
+    assert!(n > 5_000, "{n} contact-steps");
+}
+
 /// The 2000-body collapse of `tests/collapse.rs` (seed 11) on one engine, into `dir`.
 fn collapse(engine: EngineKind, dir: &std::path::Path) {
     let mut s = scenario(&column(0.62, 1.0));

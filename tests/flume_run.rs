@@ -1,12 +1,15 @@
 //! End to end on the quick flume (scenarios/quick/a1-b3.toml): one settled tank released
-//! against a closed dam taller than the flow, past no dam, and through slits.
+//! against a closed dam taller than the flow, past no dam, and through slits; and the two
+//! engines released from it agree in their statistics (`tolerances-flume.toml`).
 //!
 //! Regression pinned here: a grain bouncing off a closed dam touches it for under one
 //! measurement interval, so the front's arrival is read within `arrival_gap` of the face.
 
+use slitflow::compare::{compare, Tolerances, FLUME_TOLERANCES};
 use slitflow::run::{self, RunOptions};
-use slitflow::scenario::{self, Scenario};
-use std::path::Path;
+use slitflow::scenario::{self, EngineKind, Scenario};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 const QUICK: &str = include_str!("../scenarios/quick/a1-b3.toml");
 
@@ -33,19 +36,43 @@ fn release(s: &Scenario, tank: Option<&Path>, out: Option<&Path>) -> slitflow::o
     run::run(&s, "quick", &options).unwrap().summary
 }
 
+/// A folder of this test process.
+fn folder(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("slitflow-flume-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The quick case's tank, settled once for every test of this file.
+///
+/// Regression pinned here: the file gives back the bodies to the bit (serde_json parses
+/// floats exactly only with `float_roundtrip`; without it a run that settled its tank and a
+/// run that read it differed in the last digit, and so in everything after).
+fn tank() -> &'static Path {
+    static TANK: OnceLock<PathBuf> = OnceLock::new();
+    TANK.get_or_init(|| {
+        let tank = folder("tank").join("tank.json");
+        let s = quick(&[]);
+        let settled = run::settle(&s, "quick", &RunOptions::default()).unwrap();
+        assert_eq!(settled.bodies.len(), 1000);
+        settled.write(&tank).unwrap();
+        let read = slitflow::assembly::SettledTank::read(&tank, &s).unwrap();
+        assert_eq!(
+            read.bodies, settled.bodies,
+            "the settled tank round-trips to the bit"
+        );
+        tank
+    })
+}
+
 #[test]
 fn settled_tank_is_reused_and_trapping_follows_the_dam() {
-    let dir = std::env::temp_dir().join(format!("slitflow-flume-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let tank = dir.join("tank.json");
-    let base = quick(&[]);
-    let settled = run::settle(&base, "quick", &RunOptions::default()).unwrap();
-    settled.write(&tank).unwrap();
-    assert_eq!(settled.bodies.len(), 1000);
+    let dir = folder("dams");
+    let tank = tank();
 
     let closed = release(
         &quick(&["flume.dam.b_over_dmax=0.0", "flume.dam.height=1.0"]),
-        Some(&tank),
+        Some(tank),
         None,
     );
     // Without a dam, on a smooth bed steeper than its friction angle (tan 10 deg), no grain
@@ -63,7 +90,7 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
     let out = dir.join("slits");
     let slits = release(
         &quick(&["flume.dam.b_over_dmax=3.0"]),
-        Some(&tank),
+        Some(tank),
         Some(&out),
     );
     for (name, s) in [("closed", &closed), ("no dam", &open), ("slits", &slits)] {
@@ -176,4 +203,97 @@ fn files_of_a_flume_run(out: &Path, summary: &slitflow::output::Summary) {
         report.contains("front velocity at the dam") && report.contains("trapping efficiency"),
         "{report}"
     );
+}
+
+#[test]
+fn quick_flume_statistics_agree_between_engines() {
+    let dir = folder("engines");
+    let (a, b) = (dir.join("rapier"), dir.join("core"));
+    let mut s = quick(&[]);
+    release(&s, Some(tank()), Some(&a));
+    s.simulation.engine = EngineKind::Core;
+    release(&s, Some(tank()), Some(&b));
+    let table = Tolerances::parse(FLUME_TOLERANCES, "tolerances-flume.toml").unwrap();
+    let rows = compare(&a, &b, &table).unwrap();
+    assert!(rows.iter().any(|r| r.quantity == "trapping_efficiency"));
+    for r in &rows {
+        assert!(
+            r.agrees,
+            "{}: {} (Rapier) against {} (core)",
+            r.quantity, r.a, r.b
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn both_searches_find_the_same_candidates_in_a_running_flume() {
+    let s = quick(&[]);
+    let tank = slitflow::assembly::SettledTank::read(tank(), &s).unwrap();
+    let l = run::layout(&s, Some(&tank)).unwrap();
+    let mut sim = slitflow::simulation::Simulation::with_layout(&s, l.templates, l.walls);
+    for _ in 0..40_000 {
+        sim.advance().unwrap();
+    }
+    let present: Vec<bool> = sim.walls.iter().map(|w| w.is_present(sim.time())).collect();
+    let skin = s.detection.skin;
+    let sorted = |mut c: slitflow::detection::Candidates| {
+        c.sphere_pairs.sort_unstable();
+        c.wall_pairs.sort_unstable();
+        c
+    };
+    let bvh = sorted(slitflow::detection::BvhSearch::default().find(
+        &sim.spheres,
+        &sim.walls,
+        &present,
+        skin,
+    ));
+    let grid = sorted(slitflow::detection::GridSearch::default().find(
+        &sim.spheres,
+        &sim.walls,
+        &present,
+        skin,
+    ));
+    assert!(
+        bvh.wall_pairs.len() > 300,
+        "{} sphere-wall candidates",
+        bvh.wall_pairs.len()
+    );
+    assert_eq!(bvh.sphere_pairs, grid.sphere_pairs);
+    assert_eq!(bvh.wall_pairs, grid.wall_pairs);
+}
+
+#[test]
+fn every_touching_pair_is_a_candidate_at_every_step() {
+    let s = quick(&[]);
+    let tank = slitflow::assembly::SettledTank::read(tank(), &s).unwrap();
+    for engine in [EngineKind::Rapier, EngineKind::Core] {
+        let mut s = s.clone();
+        s.simulation.engine = engine;
+        let l = run::layout(&s, Some(&tank)).unwrap();
+        let mut sim = slitflow::simulation::Simulation::with_layout(&s, l.templates, l.walls);
+        for step in 0..60_000 {
+            sim.evaluate();
+            if step % 10 == 0 {
+                let present: Vec<bool> =
+                    sim.walls.iter().map(|w| w.is_present(sim.time())).collect();
+                let touching = slitflow::detection::GridSearch::default().find(
+                    &sim.spheres,
+                    &sim.walls,
+                    &present,
+                    0.0,
+                );
+                for p in &touching.sphere_pairs {
+                    assert!(
+                        sim.sphere_contacts.pairs.binary_search(p).is_ok(),
+                        "{engine:?} step {step}: pair {p:?} touches but is no candidate"
+                    );
+                }
+                for p in &touching.wall_pairs {
+                    assert!(sim.wall_contacts.pairs.binary_search(p).is_ok(), "{engine:?} step {step}: sphere-wall {p:?} touches but is no candidate ({:?})", sim.walls[p.1 as usize].shape);
+                }
+            }
+            sim.advance().unwrap();
+        }
+    }
 }

@@ -1,7 +1,7 @@
 //! The command line: `slitflow run`, `check`, `bench` and `compare`.
 
 use crate::bench;
-use crate::compare::{self, ToleranceKind, Tolerances, DEFAULT_TOLERANCES};
+use crate::compare::{self, ToleranceKind, Tolerances};
 use crate::error::Error;
 use crate::parallel;
 use crate::run::{self, RunOptions};
@@ -126,7 +126,8 @@ pub enum Command {
         run_a: PathBuf,
         /// Second run's output folder.
         run_b: PathBuf,
-        /// Tolerance table (TOML) instead of the repository's `tolerances.toml`.
+        /// Tolerance table (TOML) instead of the repository's (`tolerances-flume.toml` for
+        /// flume runs, else `tolerances.toml`).
         #[arg(long)]
         tolerances: Option<PathBuf>,
     },
@@ -450,7 +451,10 @@ fn execute(command: Command) -> Result<bool, Error> {
                     let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
                     Tolerances::parse(&text, &p.display().to_string())?
                 }
-                None => Tolerances::parse(DEFAULT_TOLERANCES, "tolerances.toml")?,
+                None => {
+                    let (name, text) = compare::repository_table(&run_a);
+                    Tolerances::parse(text, name)?
+                }
             };
             let rows = compare::compare(&run_a, &run_b, &table)?;
             println!(
