@@ -4,7 +4,7 @@ use crate::bench;
 use crate::compare::{self, ToleranceKind, Tolerances};
 use crate::error::Error;
 use crate::parallel;
-use crate::run::{self, RunOptions};
+use crate::run::{self, Progress, RunOptions};
 use crate::scenario::{self, EngineKind, Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
 use crate::study::{fit, report, sweep, table};
 use clap::{Parser, Subcommand};
@@ -31,7 +31,7 @@ pub enum Command {
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
-        /// No progress bar.
+        /// No progress (else a bar on a terminal, a line a minute in a log).
         #[arg(long)]
         quiet: bool,
         /// Threads for the step (0: one per core); results do not depend on it.
@@ -52,7 +52,7 @@ pub enum Command {
         /// File to write instead of `assembly.settled`.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// No progress bar.
+        /// No progress (else a bar on a terminal, a line a minute in a log).
         #[arg(long)]
         quiet: bool,
         /// Threads for the step (0: one per core); results do not depend on it.
@@ -190,6 +190,17 @@ fn load(
     Ok((s, source))
 }
 
+/// A bar on a terminal, a line a minute elsewhere (a log file), nothing with `--quiet`.
+fn progress(quiet: bool) -> Progress {
+    if quiet {
+        Progress::Quiet
+    } else if std::io::stderr().is_terminal() {
+        Progress::Bar
+    } else {
+        Progress::Lines
+    }
+}
+
 /// The folder relative paths of a scenario file are taken from.
 fn base_dir(scenario: Option<&Path>) -> PathBuf {
     scenario
@@ -246,7 +257,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             )?;
             let options = RunOptions {
                 out_dir: Some(out.clone()),
-                progress: !quiet && std::io::stderr().is_terminal(),
+                progress: progress(quiet),
                 overrides: overrides.set,
                 base_dir: scenario
                     .as_deref()
@@ -301,7 +312,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             let (s, source) = load(Some(&scenario), "", "", &overrides)?;
             let options = RunOptions {
                 out_dir: None,
-                progress: !quiet && std::io::stderr().is_terminal(),
+                progress: progress(quiet),
                 overrides: overrides.set,
                 base_dir: base_dir(Some(&scenario)),
             };

@@ -14,6 +14,7 @@ use crate::scenario::Scenario;
 use crate::simulation::Simulation;
 use crate::timestep::{self, ContactTime};
 use std::path::PathBuf;
+pub use time_loop::Progress;
 use time_loop::{LoopEnd, Plan};
 
 /// How to run.
@@ -21,8 +22,8 @@ use time_loop::{LoopEnd, Plan};
 pub struct RunOptions {
     /// Folder for the output files; nothing is written if `None`.
     pub out_dir: Option<PathBuf>,
-    /// Show a progress bar on a terminal once the run has taken a few seconds.
-    pub progress: bool,
+    /// How to show progress.
+    pub progress: Progress,
     /// The `--set` overrides applied to the scenario, recorded in the provenance.
     pub overrides: Vec<String>,
     /// Folder that relative paths of the scenario (`assembly.settled`) are taken from: the

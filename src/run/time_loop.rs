@@ -1,5 +1,5 @@
 //! The time loop shared by every kind of run: steps, energy samples at the output interval,
-//! the flume's measure stage, the rest criterion and the progress bar.
+//! the flume's measure stage, the rest criterion and the progress shown.
 
 use crate::energy::EnergySample;
 use crate::error::Error;
@@ -23,13 +23,28 @@ pub struct Plan<'a> {
     pub steps: u64,
     /// Steps between two energy samples.
     pub every: u64,
-    /// Show a progress bar once the run has taken a few seconds.
-    pub progress: bool,
+    /// How to show progress.
+    pub progress: Progress,
     /// Stop early at rest.
     pub rest: Option<Rest<'a>>,
     /// The flume's measure stage and the steps between two calls.
     pub monitor: Option<(&'a mut FlumeMonitor, u64)>,
 }
+
+/// How a run shows its progress on stderr.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Progress {
+    /// Not at all.
+    #[default]
+    Quiet,
+    /// A progress bar once the run has taken a few seconds (a terminal).
+    Bar,
+    /// A line a minute (a log file, a cluster job).
+    Lines,
+}
+
+/// Seconds between two progress lines.
+const LINE_EVERY: f64 = 60.0;
 
 /// How the loop ended.
 pub struct LoopEnd {
@@ -48,6 +63,7 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
     let mut series = TimeSeries::default();
     let start = Instant::now();
     let mut bar: Option<ProgressBar> = None;
+    let mut last_line = 0.0;
     let (mut failure, mut at_rest) = (None, false);
     for n in 0..plan.steps {
         if let Some((monitor, every)) = plan.monitor.as_mut() {
@@ -71,8 +87,24 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
             failure = Some(e);
             break;
         }
-        if plan.progress && n % 200 == 0 {
-            update_progress(&mut bar, start, n, plan.steps, sim.time());
+        if n % 200 == 0 {
+            match plan.progress {
+                Progress::Quiet => {}
+                Progress::Bar => update_progress(&mut bar, start, n, plan.steps, sim.time()),
+                Progress::Lines => {
+                    let elapsed = start.elapsed().as_secs_f64();
+                    if elapsed - last_line >= LINE_EVERY {
+                        last_line = elapsed;
+                        let rate = n as f64 / elapsed.max(1e-9);
+                        eprintln!(
+                            "slitflow: step {n}/{}, t = {:.4} s, {rate:.0} steps/s, at most {:.0} s to go",
+                            plan.steps,
+                            sim.time(),
+                            (plan.steps - n) as f64 / rate.max(1e-9)
+                        );
+                    }
+                }
+            }
         }
     }
     if !at_rest {
