@@ -205,9 +205,10 @@ fn sphere_running_over_roughness_on_a_tilted_base_agrees() {
     assert!(n > 5_000, "{n} contact-steps");
 }
 
-/// The 2000-body collapse of `tests/collapse.rs` (seed 11) on one engine, into `dir`.
+/// The 2000-body collapse of `tests/collapse.rs` (seed 11) in a box 1.5 m long, so that the
+/// runout is the flow's and not the box's, on one engine, into `dir`.
 fn collapse(engine: EngineKind, dir: &std::path::Path) {
-    let mut s = scenario(&column(0.62, 1.0));
+    let mut s = scenario(&column(1.5, 1.0));
     s.simulation.engine = engine;
     let options = RunOptions {
         out_dir: Some(dir.to_path_buf()),
@@ -225,6 +226,7 @@ fn collapse_statistics_agree_between_engines() {
     let table = Tolerances::parse(DEFAULT_TOLERANCES, "tolerances.toml").unwrap();
     let rows = compare(&a, &b, &table).unwrap();
     std::fs::remove_dir_all(&dir).ok();
+    assert!(rows.iter().any(|r| r.quantity == "runout_m"));
     for r in &rows {
         assert!(r.agrees, "{}: {} against {}", r.quantity, r.a, r.b);
     }

@@ -5,21 +5,21 @@
 use crate::flume::{BedPosition, Flume};
 use crate::math::Vec3;
 
-/// The front, m: the bed coordinate of the leading edge (centre plus bounding `radius`) of
-/// the body at which the mass ahead reaches `fraction` of the total.
-pub fn position(beds: &[BedPosition], mass: &[f64], radius: &[f64], fraction: f64) -> f64 {
-    let edge = |i: usize| beds[i].s + radius[i];
-    let mut order: Vec<usize> = (0..beds.len()).collect();
-    order.sort_by(|&a, &b| edge(b).total_cmp(&edge(a)));
+/// The front, m: of the bodies' leading edges `edges` (m, along some direction), the one of
+/// the body at which the mass ahead (`mass`, kg) reaches `fraction` of the total. The flume's
+/// front takes edges along the bed, a collapse's runout along x.
+pub fn leading_edge(edges: &[f64], mass: &[f64], fraction: f64) -> f64 {
+    let mut order: Vec<usize> = (0..edges.len()).collect();
+    order.sort_by(|&a, &b| edges[b].total_cmp(&edges[a]));
     let target = fraction * mass.iter().sum::<f64>();
     let mut ahead = 0.0;
     for &i in &order {
         ahead += mass[i];
         if ahead >= target {
-            return edge(i);
+            return edges[i];
         }
     }
-    order.last().map_or(0.0, |&i| edge(i))
+    order.last().map_or(0.0, |&i| edges[i])
 }
 
 /// The flow in the gauge window at one instant.

@@ -6,6 +6,7 @@
 pub mod front;
 pub mod portions;
 pub mod rest;
+pub mod runout;
 pub mod trapping;
 
 pub use front::{Gauge, GaugeReading};
@@ -208,19 +209,19 @@ impl FlumeMonitor {
         if let Some(t) = &mut self.trapping {
             t.update(&beds);
         }
-        let front_s = front::position(
-            &beds,
-            &bodies.mass,
-            &self.radius,
-            self.spec.front_mass_fraction,
-        );
+        let edges: Vec<f64> = beds
+            .iter()
+            .zip(&self.radius)
+            .map(|(b, r)| b.s + r)
+            .collect();
+        let front_s = front::leading_edge(&edges, &bodies.mass, self.spec.front_mass_fraction);
         let gauge = self.gauge.map_or_else(GaugeReading::default, |g| {
             g.read(&self.flume, &beds, &bodies.velocity, &bodies.mass)
         });
         if let (None, Some(dam)) = (self.arrival, &self.flume.dam) {
             let line = dam.face_s - self.spec.arrival_gap;
-            for (i, b) in beds.iter().enumerate() {
-                if !self.reached[i] && b.s + self.radius[i] >= line {
+            for (i, &edge) in edges.iter().enumerate() {
+                if !self.reached[i] && edge >= line {
                     self.reached[i] = true;
                     self.reached_mass += bodies.mass[i];
                 }

@@ -67,6 +67,10 @@ pub struct Summary {
     pub e0_j: f64,
     /// Final energy terms as fractions of E_0.
     pub energy: EnergyFractions,
+    /// Runout at the end, m: the leading edge along +x of the body at which the mass ahead
+    /// reaches `output.runout_mass_fraction` (L_f of a column collapse with its back wall at
+    /// x = 0; REFERENCE.md section 5).
+    pub runout_m: f64,
     /// Shortest contact duration, s.
     pub contact_duration_s: f64,
     /// dt / t_c.

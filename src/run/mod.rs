@@ -8,6 +8,7 @@ pub mod time_loop;
 pub use flume::{layout, settle, Layout};
 
 use crate::error::Error;
+use crate::measure::runout::runout;
 use crate::measure::{FlumeMonitor, FlumeResults};
 use crate::output::{EnergyFractions, Provenance, Summary, TimeSeries};
 use crate::scenario::Scenario;
@@ -160,6 +161,11 @@ impl Context<'_> {
             total_mass_kg: sim.bodies.total_mass(),
             e0_j: e0,
             energy: EnergyFractions::new(&last, e0, worst),
+            runout_m: runout(
+                &sim.bodies,
+                &sim.spheres,
+                scenario.output.runout_mass_fraction,
+            ),
             contact_duration_s: contact.t_c,
             dt_over_contact_duration: contact.dt_over_tc,
             contacts: last.contacts,

@@ -125,12 +125,17 @@ pub struct OutputSpec {
     /// Simulated time between two rows of the time series, s.
     #[serde(default = "default_output_interval")]
     pub interval: f64,
+    /// The summary's `runout_m` is the leading edge along +x of the body at which the mass
+    /// ahead reaches this fraction of the total.
+    #[serde(default = "default_runout_fraction")]
+    pub runout_mass_fraction: f64,
 }
 
 impl Default for OutputSpec {
     fn default() -> Self {
         Self {
             interval: default_output_interval(),
+            runout_mass_fraction: default_runout_fraction(),
         }
     }
 }
@@ -340,6 +345,10 @@ fn default_max_speed() -> f64 {
 
 fn default_output_interval() -> f64 {
     0.01
+}
+
+fn default_runout_fraction() -> f64 {
+    0.005
 }
 
 fn one() -> f64 {

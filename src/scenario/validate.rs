@@ -15,6 +15,11 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     v.positive(s.detection.skin, "detection.skin")?;
     v.finite(s.energy.datum, "energy.datum")?;
     v.positive(s.output.interval, "output.interval")?;
+    v.ensure(
+        s.output.runout_mass_fraction > 0.0 && s.output.runout_mass_fraction < 1.0,
+        "output.runout_mass_fraction",
+        format!("must lie in (0, 1), got {}", s.output.runout_mass_fraction),
+    )?;
     v.positive(s.guards.max_overlap, "guards.max_overlap")?;
     v.positive(s.guards.max_speed, "guards.max_speed")?;
 
