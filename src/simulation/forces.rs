@@ -241,7 +241,6 @@ where
     R: Fn(u32, u32) -> f64 + Sync,
 {
     if let Some(out) = store.as_deref_mut() {
-        out.clear();
         out.resize(list.len(), PairForce::default());
     }
     let mut chunks = Vec::with_capacity(list.len().div_ceil(CHUNK));
@@ -250,14 +249,15 @@ where
         for (j, h) in history.iter_mut().enumerate() {
             let k = c * CHUNK + j;
             let pair = list.pairs[k];
-            if let Some(pf) = pass.pair_force(pair, &list.params[k], h, &mut chunk) {
-                apply(pass.body(pair.0), &pf, 1.0);
+            let force = pass.pair_force(pair, &list.params[k], h, &mut chunk);
+            if let Some(pf) = &force {
+                apply(pass.body(pair.0), pf, 1.0);
                 if pass.with_partner {
-                    apply(pass.body(pair.1), &pf, -1.0);
+                    apply(pass.body(pair.1), pf, -1.0);
                 }
-                if let Some(out) = store.as_deref_mut() {
-                    out[k] = pf;
-                }
+            }
+            if let Some(out) = store.as_deref_mut() {
+                out[k] = force.unwrap_or_default();
             }
         }
         chunks.push(chunk);
