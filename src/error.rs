@@ -33,6 +33,12 @@ pub enum Error {
     /// The tank did not settle (exit code 1).
     #[error("{0}")]
     Settle(String),
+    /// The recording could not be written (exit code 1).
+    #[error("recording {0}")]
+    Record(String),
+    /// A figure could not be drawn (exit code 1).
+    #[error("figure {0}")]
+    Plot(String),
     /// A command-line argument is invalid (exit code 2).
     #[error("{0}")]
     Usage(String),
@@ -43,7 +49,11 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Scenario(_) | Error::TimeStep(_) | Error::Usage(_) => 2,
-            Error::Io { .. } | Error::Unstable { .. } | Error::Settle(_) => 1,
+            Error::Io { .. }
+            | Error::Unstable { .. }
+            | Error::Settle(_)
+            | Error::Record(_)
+            | Error::Plot(_) => 1,
         }
     }
 

@@ -25,6 +25,8 @@ pub mod math;
 pub mod measure;
 pub mod output;
 pub mod parallel;
+pub mod plot;
+pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod simulation;

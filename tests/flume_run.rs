@@ -5,7 +5,10 @@
 //! Regression pinned here: a grain bouncing off a closed dam touches it for under one
 //! measurement interval, so the front's arrival is read within `arrival_gap` of the face.
 
+mod common;
+
 use slitflow::compare::{compare, Tolerances, FLUME_TOLERANCES};
+use slitflow::plot::{plot, Columns, SIZE};
 use slitflow::run::{self, RunOptions};
 use slitflow::scenario::{self, EngineKind, Scenario};
 use std::path::{Path, PathBuf};
@@ -24,13 +27,14 @@ fn quick(overrides: &[&str]) -> Scenario {
 }
 
 /// The release of `s` from the settled `tank` (settled now when `None`), writing its files
-/// into `out` when given.
+/// and its recording into `out` when given.
 fn release(s: &Scenario, tank: Option<&Path>, out: Option<&Path>) -> slitflow::output::Summary {
     let mut s = s.clone();
     s.assembly.as_mut().unwrap().settled = tank.map(|t| t.display().to_string());
     let options = RunOptions {
         base_dir: ".".into(),
         out_dir: out.map(Path::to_path_buf),
+        record: out.is_some(),
         ..RunOptions::default()
     };
     run::run(&s, "quick", &options).unwrap().summary
@@ -143,7 +147,55 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
         "the front reaches either dam at the same [t]: {tc} and {ts}"
     );
     files_of_a_flume_run(&out, &slits);
+    recording_of_a_flume_run(&out);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The recording of the slit case holds the dam, the roughness and the flume's scalars as
+/// its CSV files have them, on the [t] timeline too; its figures are drawn.
+fn recording_of_a_flume_run(out: &Path) {
+    let rec = common::recording::read(&out.join("recording.rrd"));
+    assert_eq!(rec.application_id, "slitflow-flume");
+    for path in ["/world/dam", "/world/roughness", "/world/walls", "/legend"] {
+        assert!(rec.chunks.contains_key(path), "{path} is recorded");
+    }
+    let front = Columns::read(&out.join("front.csv")).unwrap();
+    let trapping: Vec<f64> = rec
+        .scalars("/flume/trapping_efficiency")
+        .iter()
+        .map(|r| r.1)
+        .collect();
+    assert_eq!(trapping, front.column("trapping_efficiency").unwrap());
+    let force = Columns::read(&out.join("dam_force.csv")).unwrap();
+    for post in 0..3 {
+        let logged: Vec<f64> = rec
+            .scalars(&format!("/dam/post_{post}_n"))
+            .iter()
+            .map(|r| r.1)
+            .collect();
+        assert_eq!(logged, force.column(&format!("post_{post}_n")).unwrap());
+    }
+    let t_star = rec.chunks["/world/particles"]
+        .iter()
+        .any(|c| c.timelines().contains_key(&"t_star".into()));
+    assert!(t_star, "frames carry [t]");
+
+    let figures = plot(&[out.to_path_buf()], &out.join("plots")).unwrap();
+    let names: Vec<String> = figures
+        .iter()
+        .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    for name in [
+        "slits-energy.png",
+        "slits-front.svg",
+        "slits-dam-force.png",
+        "trapping.png",
+    ] {
+        assert!(names.iter().any(|n| n == name), "{name} among {names:?}");
+    }
+    for png in figures.iter().filter(|f| f.extension().unwrap() == "png") {
+        assert_eq!(common::png_size(png), SIZE, "{}", png.display());
+    }
 }
 
 /// The files of the slit case: provenance at the head of every CSV, the time series of the

@@ -177,3 +177,28 @@ fn unknown_bed_material_is_refused() {
     let e = flume_error("[flume]\n", "[flume]\nbed_material = \"ice\"\n");
     assert_error(&e, "flume.bed_material", "unknown material `ice`");
 }
+
+/// Regression: `scenarios/quick/a1-b7.toml` asked for two slits of 0.21 m in a 0.3 m channel
+/// and was refused by `sweep`; every shipped scenario must load.
+#[test]
+fn every_shipped_scenario_is_valid() {
+    let mut files = Vec::new();
+    let mut dirs = vec![std::path::PathBuf::from("scenarios")];
+    while let Some(d) = dirs.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "toml") {
+                files.push(p);
+            }
+        }
+    }
+    assert!(files.len() >= 26, "{files:?}");
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        if let Err(e) = parse_str(&text, &f.display().to_string()) {
+            panic!("{e}");
+        }
+    }
+}

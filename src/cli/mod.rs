@@ -23,14 +23,18 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a scenario (the embedded column collapse when none is given) and write
-    /// summary.json, energy.csv and bodies.csv.
+    /// Run a scenario (the embedded quick flume when none is given) and write summary.json,
+    /// energy.csv, bodies.csv and recording.rrd (and, for a flume, front.csv and
+    /// dam_force.csv).
     Run {
         /// Scenario file (TOML).
         scenario: Option<PathBuf>,
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Write no recording (recording.rrd).
+        #[arg(long)]
+        no_record: bool,
         /// No progress (else a bar on a terminal, a line a minute in a log).
         #[arg(long)]
         quiet: bool,
@@ -83,6 +87,17 @@ pub enum Command {
         /// Run folders, or folders of run folders (a sweep's output).
         #[arg(required = true)]
         runs: Vec<PathBuf>,
+    },
+    /// Draw the figures of finished runs as PNG and SVG: energy evolution (paper Fig. 7),
+    /// front position and force on the dam per run; trapping efficiency against b/d_max per
+    /// shape with the fits of Eq. 13 (Fig. 8) over all runs with a dam.
+    Plot {
+        /// Run folders, or folders of run folders (a sweep's output).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// Folder for the figures.
+        #[arg(long, default_value = "plots")]
+        out: PathBuf,
     },
     /// Print the paper's results (REFERENCE.md section 5) beside the measured ones.
     Report {
@@ -155,6 +170,7 @@ pub fn main() -> i32 {
         | Command::Compare { .. }
         | Command::Sweep { .. }
         | Command::Fit { .. }
+        | Command::Plot { .. }
         | Command::Report { .. } => 1,
     };
     let result = parallel::with_threads(threads, || execute(cli.command))
@@ -244,6 +260,7 @@ fn execute(command: Command) -> Result<bool, Error> {
         Command::Run {
             scenario,
             out,
+            no_record,
             quiet,
             threads: _,
             profile,
@@ -257,6 +274,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             )?;
             let options = RunOptions {
                 out_dir: Some(out.clone()),
+                record: !no_record,
                 progress: progress(quiet),
                 overrides: overrides.set,
                 base_dir: scenario
@@ -292,13 +310,14 @@ fn execute(command: Command) -> Result<bool, Error> {
                 print!("stage times:\n{}", outcome.simulation.times);
             }
             println!(
-                "wrote {}/summary.json, energy.csv, bodies.csv{}",
+                "wrote {}/summary.json, energy.csv, bodies.csv{}{}",
                 out.display(),
                 if m.flume.is_some() {
                     ", front.csv, dam_force.csv"
                 } else {
                     ""
-                }
+                },
+                if no_record { "" } else { ", recording.rrd" }
             );
             Ok(true)
         }
@@ -312,6 +331,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             let (s, source) = load(Some(&scenario), "", "", &overrides)?;
             let options = RunOptions {
                 out_dir: None,
+                record: false,
                 progress: progress(quiet),
                 overrides: overrides.set,
                 base_dir: base_dir(Some(&scenario)),
@@ -359,18 +379,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             Ok(failed.is_empty())
         }
         Command::Fit { runs } => {
-            let rows = table::read_runs(&runs)?;
-            let mut by_shape: std::collections::BTreeMap<String, Vec<(f64, f64)>> =
-                Default::default();
-            let built =
-                |r: &table::RunRow| r.get("dam.built") == Some(&serde_json::Value::Bool(true));
-            for r in rows.iter().filter(|r| built(r)) {
-                if let (Some(b), Some(t)) =
-                    (r.number("dam.b_over_dmax"), r.number("trapping_efficiency"))
-                {
-                    by_shape.entry(r.shape()).or_default().push((b, t));
-                }
-            }
+            let by_shape = fit::trapping_points(&table::read_runs(&runs)?);
             if by_shape.is_empty() {
                 return Err(Error::Usage(
                     "no flume run with a dam among the runs given".into(),
@@ -388,6 +397,14 @@ fn execute(command: Command) -> Result<bool, Error> {
                         points.len()
                     ),
                 }
+            }
+            Ok(true)
+        }
+        Command::Plot { runs, out } => {
+            let files = crate::plot::plot(&runs, &out)?;
+            println!("wrote {} figures into {}", files.len() / 2, out.display());
+            for f in files {
+                println!("  {}", f.display());
             }
             Ok(true)
         }

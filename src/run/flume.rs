@@ -12,6 +12,7 @@ use crate::material::MaterialTable;
 use crate::math::Vec3;
 use crate::measure::{FlumeMonitor, RestDetector};
 use crate::output::Provenance;
+use crate::record::Scene;
 use crate::scenario::{Scenario, WallSpec};
 use crate::simulation::Simulation;
 
@@ -117,6 +118,7 @@ pub fn settle(
                     ratio: &ratio,
                 }),
                 monitor: None,
+                recorder: None,
             },
         );
         if let Some(e) = end.failure {
@@ -205,7 +207,15 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
             (lo.min(2.0 * r), hi.max(2.0 * r))
         });
     let gravity = Vec3::from(scenario.simulation.gravity).norm();
-    let mut monitor = FlumeMonitor::new(Flume::new(spec), radius, diameters, gravity, posts);
+    let mut monitor =
+        FlumeMonitor::new(Flume::new(spec), radius, diameters, gravity, posts.clone());
+    let mut recorder = cx.recorder(
+        &sim,
+        &Scene {
+            posts: &posts,
+            time_unit: Some(monitor.time_unit()),
+        },
+    )?;
     let dt = scenario.simulation.dt;
     let ratio = |r: &crate::energy::EnergySample, e0: f64| r.kinetic / e0;
     let mut plan = super::plan(scenario, cx.options);
@@ -215,13 +225,14 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
     });
     let every = ((spec.measure.interval / dt).round() as u64).max(1);
     plan.monitor = Some((&mut monitor, every));
+    plan.recorder = recorder.as_mut();
     let end = time_loop::run(&mut sim, plan);
     let results = monitor.results(&end.series, &sim.bodies.mass);
     let stop_reason = if end.at_rest { "at_rest" } else { "max_time" };
     cx.finish(
         sim,
         &contact,
-        end,
+        (end, recorder),
         Some(FlumeEnd {
             results,
             monitor: &monitor,

@@ -11,6 +11,7 @@ use crate::error::Error;
 use crate::measure::runout::runout;
 use crate::measure::{FlumeMonitor, FlumeResults};
 use crate::output::{EnergyFractions, Provenance, Summary, TimeSeries};
+use crate::record::{Recorder, Scene};
 use crate::scenario::Scenario;
 use crate::simulation::Simulation;
 use crate::timestep::{self, ContactTime};
@@ -27,6 +28,8 @@ pub struct RunOptions {
     pub progress: Progress,
     /// The `--set` overrides applied to the scenario, recorded in the provenance.
     pub overrides: Vec<String>,
+    /// Write `recording.rrd` into the output folder.
+    pub record: bool,
     /// Folder that relative paths of the scenario (`assembly.settled`) are taken from: the
     /// scenario file's, or the output folder for the embedded scenario.
     pub base_dir: PathBuf,
@@ -78,8 +81,17 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
     }
     let (mut sim, contact) = prepare(scenario)?;
     announce(&sim, &contact);
-    let end = time_loop::run(&mut sim, plan(scenario, options));
-    cx.finish(sim, &contact, end, None)
+    let mut recorder = cx.recorder(
+        &sim,
+        &Scene {
+            posts: &[],
+            time_unit: None,
+        },
+    )?;
+    let mut plan = plan(scenario, options);
+    plan.recorder = recorder.as_mut();
+    let end = time_loop::run(&mut sim, plan);
+    cx.finish(sim, &contact, (end, recorder), None)
 }
 
 /// A run's scenario, where it came from, and how it runs.
@@ -105,6 +117,7 @@ fn plan<'a>(scenario: &Scenario, options: &RunOptions) -> Plan<'a> {
         progress: options.progress,
         rest: None,
         monitor: None,
+        recorder: None,
     }
 }
 
@@ -120,16 +133,29 @@ fn announce(sim: &Simulation, contact: &ContactTime) {
 }
 
 impl Context<'_> {
-    /// Writes the outputs of a finished loop and returns the outcome, or the instability that
-    /// stopped it.
+    /// The provenance of the run.
+    fn provenance(&self) -> Provenance {
+        Provenance::new(self.scenario, self.source, &self.options.overrides)
+    }
+
+    /// The recording of the run, when it writes one.
+    fn recorder(&self, sim: &Simulation, scene: &Scene) -> Result<Option<Recorder>, Error> {
+        match (&self.options.out_dir, self.options.record) {
+            (Some(dir), true) => Recorder::create(dir, &self.provenance(), sim, scene).map(Some),
+            _ => Ok(None),
+        }
+    }
+
+    /// Writes the outputs of a finished loop and closes its recording, then returns the
+    /// outcome, or the instability that stopped it.
     fn finish(
         &self,
         mut sim: Simulation,
         contact: &ContactTime,
-        end: LoopEnd,
+        (end, recorder): (LoopEnd, Option<Recorder>),
         flume: Option<FlumeEnd>,
     ) -> Result<RunOutcome, Error> {
-        let (scenario, source, options) = (self.scenario, self.source, self.options);
+        let (scenario, options) = (self.scenario, self.options);
         let last = *end
             .series
             .rows
@@ -152,7 +178,7 @@ impl Context<'_> {
             None => (None, None),
         };
         let summary = Summary {
-            provenance: Provenance::new(scenario, source, &options.overrides),
+            provenance: self.provenance(),
             stop_reason,
             steps: sim.step,
             sim_time_s: sim.time(),
@@ -179,9 +205,11 @@ impl Context<'_> {
         if let Some(dir) = &options.out_dir {
             files::write(dir, &summary, &end.series, &mut sim, monitor)?;
         }
+        let closed = recorder.map_or(Ok(()), Recorder::close);
         if let Some(e) = end.failure {
             return Err(e);
         }
+        closed?;
         Ok(RunOutcome {
             summary,
             series: end.series,

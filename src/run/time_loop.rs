@@ -1,10 +1,18 @@
-//! The time loop shared by every kind of run: steps, energy samples at the output interval,
-//! the flume's measure stage, the rest criterion and the progress shown.
+//! The time loop shared by every kind of run. Before each step of the simulation (detect,
+//! forces, integrate: [`crate::simulation::step`]) it runs, in this order:
+//!
+//! 1. **measure**: the flume's measurements, every `measure.interval`;
+//! 2. **sample**: an energy sample, every `output.interval`, and the rest criterion on it;
+//! 3. **record**: the samples and measurements just taken, and a frame of the bodies every
+//!    `output.record_interval`, into the recording.
+//!
+//! After the last step all three run once more on the final state, then progress is shown.
 
 use crate::energy::EnergySample;
 use crate::error::Error;
 use crate::measure::{FlumeMonitor, RestDetector};
 use crate::output::TimeSeries;
+use crate::record::Recorder;
 use crate::simulation::Simulation;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::time::{Duration, Instant};
@@ -29,6 +37,49 @@ pub struct Plan<'a> {
     pub rest: Option<Rest<'a>>,
     /// The flume's measure stage and the steps between two calls.
     pub monitor: Option<(&'a mut FlumeMonitor, u64)>,
+    /// The recording.
+    pub recorder: Option<&'a mut Recorder>,
+}
+
+impl Plan<'_> {
+    /// The measure, sample and record stages before step `n` (`None` after the last step:
+    /// everything is taken, whatever the intervals). Returns true when the run is at rest.
+    fn stages(
+        &mut self,
+        sim: &mut Simulation,
+        n: Option<u64>,
+        series: &mut TimeSeries,
+    ) -> Result<bool, Error> {
+        let due = |every: u64| n.is_none_or(|n| n % every == 0);
+        if let Some((monitor, every)) = self.monitor.as_mut() {
+            if due(*every) {
+                let t = sim.time();
+                monitor.observe(sim, t);
+                if let Some(r) = self.recorder.as_deref() {
+                    r.flume(sim.step, monitor)?;
+                }
+            }
+        }
+        let mut at_rest = false;
+        if due(self.every) {
+            let row = sim.sample();
+            series.rows.push(row);
+            let e0 = sim.ledger.e0.unwrap_or(row.total());
+            if let Some(r) = self.recorder.as_deref() {
+                r.energy(&row, e0)?;
+            }
+            if let (Some(rest), Some(_)) = (self.rest.as_mut(), n) {
+                at_rest = rest.detector.at_rest(row.time, (rest.ratio)(&row, e0));
+            }
+        }
+        if let Some(r) = self.recorder.as_deref_mut() {
+            if due(r.every()) || at_rest {
+                let portions = self.monitor.as_ref().and_then(|(m, _)| m.portions());
+                r.frame(sim, portions)?;
+            }
+        }
+        Ok(at_rest)
+    }
 }
 
 /// How a run shows its progress on stderr.
@@ -66,21 +117,15 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
     let mut last_line = 0.0;
     let (mut failure, mut at_rest) = (None, false);
     for n in 0..plan.steps {
-        if let Some((monitor, every)) = plan.monitor.as_mut() {
-            if n % *every == 0 {
-                let t = sim.time();
-                monitor.observe(sim, t);
+        match plan.stages(sim, Some(n), &mut series) {
+            Ok(true) => {
+                at_rest = true;
+                break;
             }
-        }
-        if n % plan.every == 0 {
-            let row = sim.sample();
-            series.rows.push(row);
-            if let Some(rest) = plan.rest.as_mut() {
-                let e0 = sim.ledger.e0.unwrap_or(row.total());
-                if rest.detector.at_rest(row.time, (rest.ratio)(&row, e0)) {
-                    at_rest = true;
-                    break;
-                }
+            Ok(false) => {}
+            Err(e) => {
+                failure = Some(e);
+                break;
             }
         }
         if let Err(e) = sim.advance() {
@@ -108,11 +153,9 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
         }
     }
     if !at_rest {
-        if let Some((monitor, _)) = plan.monitor.as_mut() {
-            let t = sim.time();
-            monitor.observe(sim, t);
+        if let Err(e) = plan.stages(sim, None, &mut series) {
+            failure.get_or_insert(e);
         }
-        series.rows.push(sim.sample());
     }
     if let Some(b) = bar {
         b.finish_and_clear();

@@ -129,6 +129,9 @@ pub struct OutputSpec {
     /// ahead reaches this fraction of the total.
     #[serde(default = "default_runout_fraction")]
     pub runout_mass_fraction: f64,
+    /// Simulated time between two frames of the recording (`recording.rrd`), s.
+    #[serde(default = "default_record_interval")]
+    pub record_interval: f64,
 }
 
 impl Default for OutputSpec {
@@ -136,6 +139,7 @@ impl Default for OutputSpec {
         Self {
             interval: default_output_interval(),
             runout_mass_fraction: default_runout_fraction(),
+            record_interval: default_record_interval(),
         }
     }
 }
@@ -344,6 +348,10 @@ fn default_max_speed() -> f64 {
 }
 
 fn default_output_interval() -> f64 {
+    0.01
+}
+
+fn default_record_interval() -> f64 {
     0.01
 }
 

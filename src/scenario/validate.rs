@@ -15,6 +15,7 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     v.positive(s.detection.skin, "detection.skin")?;
     v.finite(s.energy.datum, "energy.datum")?;
     v.positive(s.output.interval, "output.interval")?;
+    v.positive(s.output.record_interval, "output.record_interval")?;
     v.ensure(
         s.output.runout_mass_fraction > 0.0 && s.output.runout_mass_fraction < 1.0,
         "output.runout_mass_fraction",

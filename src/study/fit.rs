@@ -2,7 +2,24 @@
 //! squares: for a given a2 the model is linear in a1 and a3, so a2 is found by a golden-section
 //! search of the residual with a1, a3 solved exactly at each a2.
 
+use super::table::RunRow;
 use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// (b/d_max, T) of the runs with a built dam, by shape (the assembly's name).
+pub type TrappingPoints = BTreeMap<String, Vec<(f64, f64)>>;
+
+/// The trapping efficiency of every run of `rows` with a built dam, by shape.
+pub fn trapping_points(rows: &[RunRow]) -> TrappingPoints {
+    let mut by_shape = TrappingPoints::new();
+    let built = |r: &&RunRow| r.get("dam.built") == Some(&serde_json::Value::Bool(true));
+    for r in rows.iter().filter(built) {
+        if let (Some(b), Some(t)) = (r.number("dam.b_over_dmax"), r.number("trapping_efficiency")) {
+            by_shape.entry(r.shape()).or_default().push((b, t));
+        }
+    }
+    by_shape
+}
 
 /// Fitted coefficients of Eq. 13.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
