@@ -35,7 +35,7 @@ pub struct Colouring {
     /// Speed shown at the top of the scale, m/s: sqrt(2 g dz), dz the height from the
     /// lowest sphere or wall to the highest sphere at the start (the free-fall speed over the
     /// scene).
-    pub top_speed: f64,
+    top_speed: f64,
     last: Option<Scheme>,
 }
 

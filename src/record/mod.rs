@@ -62,7 +62,6 @@ pub struct Recorder {
     time_unit: Option<f64>,
     colouring: Colouring,
     gates: Vec<(usize, bool)>,
-    frames: u64,
 }
 
 /// The application id of a scenario family: every flume run shares one (and its layout), so
@@ -130,7 +129,6 @@ impl Recorder {
             time_unit: scene.time_unit,
             colouring: Colouring::for_scene(sim),
             gates: Vec::new(),
-            frames: 0,
         };
         recorder.at(sim.step, sim.time());
         let gates = geometry::log_static(&recorder.stream, sim, scene.posts)
@@ -142,11 +140,6 @@ impl Recorder {
     /// Steps between two frames.
     pub fn every(&self) -> u64 {
         self.every
-    }
-
-    /// Frames logged so far.
-    pub fn frames(&self) -> u64 {
-        self.frames
     }
 
     /// Sets the timelines to the state of `step` at `time` (s).
@@ -195,7 +188,6 @@ impl Recorder {
                     .map_err(fail)?;
             }
         }
-        self.frames += 1;
         Ok(())
     }
 
