@@ -31,7 +31,7 @@ impl SettledTank {
     /// and the bed it rests on, the materials and pair coefficients, time step, gravity and
     /// seed. The dam, the lower flume and the measurements do not matter.
     pub fn key(s: &Scenario) -> serde_json::Value {
-        let flume = s.flume.as_ref().map(|f| {
+        let flume = s.flume_spec().map(|f| {
             serde_json::json!({
                 "width": f.width, "half_width": f.half_width, "upstream": f.upstream,
                 "base_thickness": f.base_thickness, "bed_material": f.bed_material,

@@ -306,16 +306,35 @@ fn execute(command: Command) -> Result<bool, Error> {
             if let Some(f) = &m.flume {
                 print_flume(&m.stop_reason, f);
             }
+            if let Some(c) = &m.column {
+                println!(
+                    "column (a = {:.2}, L_i = {:.3} m, H_i = {:.3} m): stopped {}; runout L_f = \
+                     {:.3} m, [L] = {:.2}, final height {:.3} m, angle of repose {}, stragglers \
+                     {:.2} % of the mass",
+                    c.aspect_ratio,
+                    c.initial_length_m,
+                    c.initial_height_m,
+                    m.stop_reason,
+                    m.runout_m,
+                    c.runout_normalized,
+                    c.final_height_m,
+                    c.angle_of_repose_deg.map_or_else(
+                        || "- (deposit shorter than the window)".into(),
+                        |a| format!("{a:.1} deg")
+                    ),
+                    100.0 * c.stragglers_mass_fraction
+                );
+            }
             if profile {
                 print!("stage times:\n{}", outcome.simulation.times);
             }
             println!(
                 "wrote {}/summary.json, energy.csv, bodies.csv{}{}",
                 out.display(),
-                if m.flume.is_some() {
-                    ", front.csv, dam_force.csv"
-                } else {
-                    ""
+                match (&m.flume, &m.column) {
+                    (Some(_), _) => ", front.csv, dam_force.csv",
+                    (None, Some(_)) => ", profile.csv",
+                    (None, None) => "",
                 },
                 if no_record { "" } else { ", recording.rrd" }
             );

@@ -3,6 +3,7 @@
 //! [`FlumeMonitor::observe`] is the measure stage of a flume run, called every
 //! `flume.measure.interval` at the state whose forces were just computed.
 
+pub mod deposit;
 pub mod front;
 pub mod portions;
 pub mod rest;

@@ -2,6 +2,7 @@
 
 use super::Provenance;
 use crate::energy::EnergySample;
+use crate::measure::deposit::ColumnResults;
 use crate::measure::FlumeResults;
 use serde::Serialize;
 
@@ -88,4 +89,7 @@ pub struct Summary {
     /// What a flume run measured (REFERENCE.md section 4).
     #[serde(flatten)]
     pub flume: Option<FlumeResults>,
+    /// What a column run measured (absent otherwise).
+    #[serde(flatten)]
+    pub column: Option<ColumnResults>,
 }

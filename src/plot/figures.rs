@@ -1,11 +1,12 @@
 //! The figures of `slitflow plot`: the energy evolution of a run (paper Fig. 7), its front
-//! position and the force on its dam, and trapping efficiency against b/d_max per shape with
-//! the fits of paper Eq. 13 (Fig. 8).
+//! position and the force on its dam, trapping efficiency against b/d_max per shape with the
+//! fits of paper Eq. 13 (Fig. 8); a column's deposit profile and the normalised runout
+//! against aspect ratio with the laws of Lube et al. (2005) (Fig. 2).
 
 use super::chart::{Chart, Mark, Series};
 use super::columns::Columns;
 use crate::error::Error;
-use crate::study::fit::{fit, TrappingPoints};
+use crate::study::fit::{fit, ShapePoints};
 
 /// The energy terms of Fig. 7: column of `energy.csv` and legend name.
 const ENERGY: [(&str, &str); 6] = [
@@ -26,16 +27,16 @@ fn time_axis(c: &Columns) -> Result<(Vec<f64>, String), Error> {
     }
 }
 
-/// A chart of columns of `c` over its time axis: each (column, legend name) as a line, its
-/// values divided by `scale`.
-fn over_time(
+/// A chart of columns of `c` against the axis `(x, x_label)`: each (column, legend name) as a
+/// line, its values divided by `scale`.
+fn over(
     c: &Columns,
+    (x, x_label): (Vec<f64>, String),
     title: String,
     y_label: &str,
     lines: &[(String, String)],
     scale: f64,
 ) -> Result<Chart, Error> {
-    let (x, x_label) = time_axis(c)?;
     let series = lines
         .iter()
         .enumerate()
@@ -63,8 +64,9 @@ pub fn energy(run: &str, c: &Columns, e0: f64) -> Result<Chart, Error> {
         .iter()
         .map(|(column, name)| ((*column).into(), (*name).into()))
         .collect();
-    over_time(
+    over(
         c,
+        time_axis(c)?,
         format!("{run}: energy evolution (E_0 = {e0:.4e} J)"),
         "energy / E_0 (-)",
         &lines,
@@ -74,8 +76,9 @@ pub fn energy(run: &str, c: &Columns, e0: f64) -> Result<Chart, Error> {
 
 /// The front's leading edge along the bed over time, from `front.csv`.
 pub fn front(run: &str, c: &Columns) -> Result<Chart, Error> {
-    over_time(
+    over(
         c,
+        time_axis(c)?,
         format!("{run}: flow front"),
         "front position along the bed from the top (m)",
         &[("front_s_m".into(), "front (0.5 % of the mass ahead)".into())],
@@ -91,8 +94,9 @@ pub fn dam_force(run: &str, c: &Columns) -> Result<Chart, Error> {
         .filter(|n| n.starts_with("post_") || *n == "total_n")
         .map(|n| (n.clone(), n.trim_end_matches("_n").replace('_', " ")))
         .collect();
-    over_time(
+    over(
         c,
+        time_axis(c)?,
         format!("{run}: force on the dam along the flow"),
         "force (N)",
         &lines,
@@ -100,12 +104,73 @@ pub fn dam_force(run: &str, c: &Columns) -> Result<Chart, Error> {
     )
 }
 
-/// Samples of a fitted Eq. 13 curve on the plotted range.
-const FIT_SAMPLES: usize = 100;
+/// The deposit's surface over the distance from the back wall, from `profile.csv`.
+pub fn profile(run: &str, c: &Columns) -> Result<Chart, Error> {
+    over(
+        c,
+        (c.column("x_m")?, "distance from the back wall x (m)".into()),
+        format!("{run}: deposit profile"),
+        "surface height above the bed (m)",
+        &[("height_m".into(), "deposit surface".into())],
+        1.0,
+    )
+}
+
+/// Samples of a curve drawn over a range.
+const CURVE_SAMPLES: usize = 100;
+
+/// `(x, f(x))` at `CURVE_SAMPLES + 1` points from `lo` to `hi`.
+fn curve(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+    (0..=CURVE_SAMPLES)
+        .map(|k| {
+            let x = lo + (hi - lo) * k as f64 / CURVE_SAMPLES as f64;
+            (x, f(x))
+        })
+        .collect()
+}
+
+/// Paper Fig. 2: normalised runout [L] against aspect ratio a, a colour per shape, with the
+/// two laws of Lube et al. (2005) over the ranges they were measured in.
+pub fn runout(points: &ShapePoints) -> Chart {
+    let top = points
+        .values()
+        .flatten()
+        .map(|p| p.0)
+        .fold(3.0_f64, f64::max);
+    let mut series: Vec<Series> = points
+        .iter()
+        .enumerate()
+        .map(|(i, (shape, pts))| Series {
+            name: format!("{shape} measured"),
+            points: pts.clone(),
+            mark: Mark::Dots,
+            colour: i,
+        })
+        .collect();
+    let colour = points.len();
+    series.push(Series {
+        name: "Lube et al. (2005): 1.2 a".into(),
+        points: curve(0.0, 1.8, |a| 1.2 * a),
+        mark: Mark::Dashed,
+        colour,
+    });
+    series.push(Series {
+        name: "Lube et al. (2005): 1.9 a^(2/3)".into(),
+        points: curve(2.8, top, |a| 1.9 * a.powf(2.0 / 3.0)),
+        mark: Mark::Dashed,
+        colour: colour + 1,
+    });
+    Chart {
+        title: "Normalised runout of the column collapse (paper Fig. 2)".into(),
+        x_label: "aspect ratio a = H_i / L_i (-)".into(),
+        y_label: "[L] = (L_f - L_i) / L_i (-)".into(),
+        series,
+    }
+}
 
 /// Fig. 8: trapping efficiency against b/d_max, a colour per shape, with the fit of Eq. 13
 /// where a shape has three spacings or more.
-pub fn trapping(points: &TrappingPoints) -> Chart {
+pub fn trapping(points: &ShapePoints) -> Chart {
     let top = points
         .values()
         .flatten()
@@ -120,12 +185,7 @@ pub fn trapping(points: &TrappingPoints) -> Chart {
             colour: i,
         });
         if let Some(f) = fit(pts) {
-            let curve = (0..=FIT_SAMPLES)
-                .map(|k| {
-                    let x = top * k as f64 / FIT_SAMPLES as f64;
-                    (x, f.a1 * (-f.a2 * x).exp() + f.a3)
-                })
-                .collect();
+            let curve = curve(0.0, top, |x| f.a1 * (-f.a2 * x).exp() + f.a3);
             series.push(Series {
                 name: format!(
                     "{shape} Eq. 13: {:.3} exp(-{:.3} b/d_max) + {:.3}",

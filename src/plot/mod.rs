@@ -11,7 +11,7 @@ pub use chart::SIZE;
 pub use columns::Columns;
 
 use crate::error::Error;
-use crate::study::fit::trapping_points;
+use crate::study::fit::{trapping_points, ShapePoints};
 use crate::study::table::{read_runs, RunRow};
 use std::path::{Path, PathBuf};
 
@@ -43,6 +43,12 @@ pub fn plot(runs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, Error> {
             let c = Columns::read(&front)?;
             written.extend(figures::front(&name, &c)?.write(&out.join(format!("{name}-front")))?);
         }
+        let profile = row.dir.join("profile.csv");
+        if profile.is_file() {
+            let c = Columns::read(&profile)?;
+            written
+                .extend(figures::profile(&name, &c)?.write(&out.join(format!("{name}-profile")))?);
+        }
         let force = row.dir.join("dam_force.csv");
         if force.is_file() {
             let c = Columns::read(&force)?;
@@ -54,6 +60,15 @@ pub fn plot(runs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, Error> {
     let points = trapping_points(&rows);
     if !points.is_empty() {
         written.extend(figures::trapping(&points).write(&out.join("trapping"))?);
+    }
+    let mut runouts = ShapePoints::new();
+    for r in &rows {
+        if let (Some(a), Some(l)) = (r.number("aspect_ratio"), r.number("runout_normalized")) {
+            runouts.entry(r.shape()).or_default().push((a, l));
+        }
+    }
+    if !runouts.is_empty() {
+        written.extend(figures::runout(&runouts).write(&out.join("runout"))?);
     }
     Ok(written)
 }

@@ -1,15 +1,17 @@
 //! The layout a recording opens with: the 3D view of the flow beside the energy curves and,
 //! for a flume run, the force on the dam and the front and trapping efficiency.
 
+use super::Family;
 use crate::scenario::Scenario;
 use rerun::blueprint::{
     Blueprint, ContainerLike, Horizontal, Spatial3DView, TextDocumentView, TimePanel,
     TimeSeriesView, Vertical,
 };
 
-/// The blueprint of a run (a flume run when `flume`), on the timeline the run's time is read
-/// in: `t_star` for a flume, `sim_time` otherwise.
-pub fn blueprint(flume: bool, scenario: &Scenario) -> Blueprint {
+/// The blueprint of a run of `family`, on the timeline the run's time is read in: `t_star`
+/// for a flume or a column, `sim_time` otherwise.
+pub fn blueprint(family: Family, scenario: &Scenario) -> Blueprint {
+    let flume = family == Family::Flume;
     let mut plots: Vec<ContainerLike> = vec![
         TextDocumentView::new("legend").with_origin("legend").into(),
         TimeSeriesView::new("energy / E_0")
@@ -51,5 +53,9 @@ pub fn blueprint(flume: bool, scenario: &Scenario) -> Blueprint {
         ])
         .with_column_shares([2.0, 1.0]),
     )
-    .with_time_panel(TimePanel::new().with_timeline(if flume { "t_star" } else { "sim_time" }))
+    .with_time_panel(TimePanel::new().with_timeline(if family == Family::Box {
+        "sim_time"
+    } else {
+        "t_star"
+    }))
 }

@@ -50,8 +50,40 @@ const ENERGY_TERMS: [Term; 7] = [
 pub struct Scene<'a> {
     /// Indices of the dam posts among the walls.
     pub posts: &'a [usize],
-    /// The unit of [t], s (flume runs).
+    /// The unit of [t], s (flume and column runs).
     pub time_unit: Option<f64>,
+}
+
+/// The family of a scenario: the application id its recordings share (with their layout),
+/// so that the viewer groups a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Family {
+    /// A flume run.
+    Flume,
+    /// A column collapse.
+    Column,
+    /// Anything else: bodies and walls.
+    Box,
+}
+
+impl Family {
+    /// The family of `scenario`.
+    pub fn of(scenario: &crate::scenario::Scenario) -> Self {
+        match (&scenario.flume, &scenario.column) {
+            (Some(_), _) => Family::Flume,
+            (None, Some(_)) => Family::Column,
+            (None, None) => Family::Box,
+        }
+    }
+
+    /// The application id.
+    pub fn application_id(self) -> &'static str {
+        match self {
+            Family::Flume => "slitflow-flume",
+            Family::Column => "slitflow-column",
+            Family::Box => "slitflow-box",
+        }
+    }
 }
 
 /// An open recording.
@@ -62,16 +94,6 @@ pub struct Recorder {
     time_unit: Option<f64>,
     colouring: Colouring,
     gates: Vec<(usize, bool)>,
-}
-
-/// The application id of a scenario family: every flume run shares one (and its layout), so
-/// the viewer groups a sweep; every other run another.
-pub fn application_id(flume: bool) -> &'static str {
-    if flume {
-        "slitflow-flume"
-    } else {
-        "slitflow-box"
-    }
 }
 
 /// The recording id of one case: the scenario file's name, the seed and the overrides.
@@ -101,16 +123,16 @@ impl Recorder {
     ) -> Result<Self, Error> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let path = dir.join(RECORDING_FILE);
-        let flume = scene.time_unit.is_some();
+        let family = Family::of(&provenance.scenario);
         let fail = |e: &dyn std::fmt::Display| failed(&path, e);
         let id = recording_id(provenance);
-        let stream = RecordingStreamBuilder::new(application_id(flume))
+        let stream = RecordingStreamBuilder::new(family.application_id())
             .recording_id(id.clone())
             .enabled(true)
             .save(&path)
             .map_err(|e| fail(&e))?;
         stream.send_recording_name(id).map_err(|e| fail(&e))?;
-        blueprint(flume, &provenance.scenario)
+        blueprint(family, &provenance.scenario)
             .send(&stream, rerun::blueprint::BlueprintActivation::default())
             .map_err(|e| fail(&e))?;
         let json = serde_json::to_string_pretty(provenance).expect("a provenance serialises");

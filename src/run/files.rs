@@ -1,9 +1,10 @@
-//! The files of a run: `summary.json`, `energy.csv`, `bodies.csv` (the final state) and, for a
-//! flume run, `front.csv` and `dam_force.csv`. Each carries the provenance and is written
-//! whole or not at all.
+//! The files of a run: `summary.json`, `energy.csv`, `bodies.csv` (the final state), for a
+//! flume run `front.csv` and `dam_force.csv`, for a column run `profile.csv`. Each carries
+//! the provenance and is written whole or not at all.
 
 use crate::error::Error;
 use crate::math::{from_glam, quat_from_glam, Quat, Vec3};
+use crate::measure::deposit::Profile;
 use crate::measure::FlumeMonitor;
 use crate::output::{write_atomically, Summary, TimeSeries};
 use crate::simulation::Simulation;
@@ -16,10 +17,12 @@ pub(super) fn write(
     summary: &Summary,
     series: &TimeSeries,
     sim: &mut Simulation,
-    monitor: Option<&FlumeMonitor>,
+    (monitor, profile): (Option<&FlumeMonitor>, Option<&Profile>),
 ) -> Result<(), Error> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let time_unit = monitor.map(FlumeMonitor::time_unit);
+    let time_unit = monitor
+        .map(FlumeMonitor::time_unit)
+        .or(summary.column.as_ref().map(|c| c.time_unit_s));
     series.write_csv(&dir.join("energy.csv"), &summary.provenance, time_unit)?;
     let portions = monitor.and_then(FlumeMonitor::portions);
     write_atomically(
@@ -29,6 +32,9 @@ pub(super) fn write(
     if let Some(m) = monitor {
         write_atomically(&dir.join("front.csv"), front_csv(summary, m).as_bytes())?;
         write_atomically(&dir.join("dam_force.csv"), force_csv(summary, m).as_bytes())?;
+    }
+    if let Some(p) = profile {
+        write_atomically(&dir.join("profile.csv"), profile_csv(summary, p).as_bytes())?;
     }
     let json = serde_json::to_string_pretty(summary).expect("a summary serialises");
     write_atomically(&dir.join("summary.json"), json.as_bytes())
@@ -118,6 +124,17 @@ fn front_csv(summary: &Summary, m: &FlumeMonitor) -> String {
             t[2]
         )
         .expect("writing to a String cannot fail");
+    }
+    out
+}
+
+/// `profile.csv`: the deposit's surface height above the bed against the distance from the
+/// column's back wall, m.
+fn profile_csv(summary: &Summary, p: &Profile) -> String {
+    let mut out = summary.provenance.csv_header();
+    out.push_str("x_m,height_m\n");
+    for (x, h) in p.x.iter().zip(&p.height) {
+        writeln!(out, "{x:e},{h:e}").expect("writing to a String cannot fail");
     }
     out
 }

@@ -10,11 +10,13 @@ use crate::error::Error;
 use crate::flume::Flume;
 use crate::material::MaterialTable;
 use crate::math::Vec3;
+use crate::measure::deposit::{self, Grains, Profile};
 use crate::measure::{FlumeMonitor, RestDetector};
 use crate::output::Provenance;
 use crate::record::Scene;
-use crate::scenario::{Scenario, WallSpec};
+use crate::scenario::{ColumnSpec, FlumeSpec, Scenario, WallSpec};
 use crate::simulation::Simulation;
+use std::borrow::Cow;
 
 /// What a flume run is built from.
 pub struct Layout {
@@ -31,7 +33,7 @@ pub struct Layout {
 /// poured into the tank and the gate stays.
 pub fn layout(scenario: &Scenario, tank: Option<&SettledTank>) -> Result<Layout, Error> {
     let spec = spec_of(scenario);
-    let flume = Flume::new(spec);
+    let flume = Flume::new(&spec);
     let materials = MaterialTable::from_scenario(scenario);
     let mut templates = assembly::templates(scenario, &materials);
     let pouring = tank.is_none() && scenario.assembly.is_some();
@@ -55,9 +57,9 @@ pub fn layout(scenario: &Scenario, tank: Option<&SettledTank>) -> Result<Layout,
     })
 }
 
-/// The flume of a flume scenario (an assembly comes with a flume: validated).
-fn spec_of(scenario: &Scenario) -> &crate::scenario::FlumeSpec {
-    scenario.flume.as_ref().expect("a flume scenario")
+/// The flume of a flume or column scenario (an assembly comes with one: validated).
+fn spec_of(scenario: &Scenario) -> Cow<'_, FlumeSpec> {
+    scenario.flume_spec().expect("a flume or column scenario")
 }
 
 /// Pours the scenario's assembly into the tank and settles it with the gate closed, until
@@ -78,7 +80,7 @@ pub fn settle(
         walls,
         ..
     } = layout(scenario, None)?;
-    let own = templates.len() - assembly::modelled_count(a, &Flume::new(spec_of(scenario)));
+    let own = templates.len() - assembly::modelled_count(a, &Flume::new(&spec_of(scenario)));
     let phases = if a.alphas.iter().all(|&x| x == 1.0) {
         1
     } else {
@@ -153,7 +155,7 @@ pub fn settle(
                 &sim.bodies,
                 &sim.spheres,
                 &materials,
-                &Flume::new(spec_of(scenario)).point(0.0, 0.0, 0.0),
+                &Flume::new(&spec_of(scenario)).point(0.0, 0.0, 0.0),
                 time,
             ));
         }
@@ -207,13 +209,28 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
             (lo.min(2.0 * r), hi.max(2.0 * r))
         });
     let gravity = Vec3::from(scenario.simulation.gravity).norm();
-    let mut monitor =
-        FlumeMonitor::new(Flume::new(spec), radius, diameters, gravity, posts.clone());
+    let flume = Flume::new(&spec);
+    let mut monitor = scenario
+        .column
+        .is_none()
+        .then(|| FlumeMonitor::new(flume.clone(), radius, diameters, gravity, posts.clone()));
+    let d_max = scenario
+        .assembly
+        .as_ref()
+        .map_or(diameters.1, |a| a.diameter[1]);
+    let settled_height = scenario
+        .column
+        .as_ref()
+        .map(|c| column_height(c, &flume, &sim, d_max));
+    let time_unit = match (settled_height, &monitor) {
+        (Some(h), _) => (h / gravity).sqrt(),
+        (None, m) => m.as_ref().expect("a flume run has a monitor").time_unit(),
+    };
     let mut recorder = cx.recorder(
         &sim,
         &Scene {
             posts: &posts,
-            time_unit: Some(monitor.time_unit()),
+            time_unit: Some(time_unit),
         },
     )?;
     let dt = scenario.simulation.dt;
@@ -224,19 +241,77 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
         ratio: &ratio,
     });
     let every = ((spec.measure.interval / dt).round() as u64).max(1);
-    plan.monitor = Some((&mut monitor, every));
+    plan.monitor = monitor.as_mut().map(|m| (m, every));
     plan.recorder = recorder.as_mut();
     let end = time_loop::run(&mut sim, plan);
-    let results = monitor.results(&end.series, &sim.bodies.mass);
     let stop_reason = if end.at_rest { "at_rest" } else { "max_time" };
-    cx.finish(
-        sim,
-        &contact,
-        (end, recorder),
-        Some(FlumeEnd {
-            results,
-            monitor: &monitor,
-            stop_reason,
+    let measured = FlumeEnd {
+        stop_reason,
+        flume: monitor
+            .as_ref()
+            .map(|m| (m.results(&end.series, &sim.bodies.mass), m)),
+        column: scenario.column.as_ref().zip(settled_height).map(|(c, h)| {
+            let frame = ColumnFrame::of(&flume, &sim);
+            deposit::measure(
+                c,
+                (d_max, h),
+                gravity,
+                &frame.grains(&sim),
+                (&frame.body_x, &sim.bodies.mass),
+            )
         }),
-    )
+    };
+    cx.finish(sim, &contact, (end, recorder), Some(measured))
+}
+
+/// The sphere centres of a column run (x from the back wall, y from the side wall at
+/// y_min, z above the bed) and the bodies' centres along x, m.
+struct ColumnFrame {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    body_x: Vec<f64>,
+}
+
+impl ColumnFrame {
+    fn of(flume: &Flume, sim: &Simulation) -> Self {
+        let origin = flume.point(0.0, flume.roughness_top(0), 0.0);
+        let p = &sim.spheres.position;
+        Self {
+            x: p.iter().map(|p| p.x - origin.x).collect(),
+            y: p.iter().map(|p| p.y - flume.lateral.0).collect(),
+            z: p.iter().map(|p| p.z - origin.z).collect(),
+            body_x: sim.bodies.position.iter().map(|p| p.x - origin.x).collect(),
+        }
+    }
+
+    fn grains<'a>(&'a self, sim: &'a Simulation) -> Grains<'a> {
+        Grains {
+            x: &self.x,
+            y: &self.y,
+            z: &self.z,
+            r: &sim.spheres.radius,
+        }
+    }
+}
+
+/// The height H_i of the settled column before the release, m: the median surface height
+/// over the column's length (a column of clumps settles lower than its container: a clump
+/// of alpha 2 keeps its sphere's mass in a quarter of its volume).
+fn column_height(column: &ColumnSpec, flume: &Flume, sim: &Simulation, d_max: f64) -> f64 {
+    let frame = ColumnFrame::of(flume, sim);
+    let bin = column.deposit.bin.unwrap_or(d_max);
+    let profile = Profile::of(&frame.grains(sim), bin, column.width);
+    let mut inside: Vec<f64> = profile
+        .x
+        .iter()
+        .zip(&profile.height)
+        .filter(|(&x, _)| x < column.length)
+        .map(|(_, &h)| h)
+        .collect();
+    inside.sort_by(f64::total_cmp);
+    inside
+        .get(inside.len() / 2)
+        .copied()
+        .unwrap_or(column.height)
 }

@@ -8,6 +8,7 @@ pub mod time_loop;
 pub use flume::{layout, settle, Layout};
 
 use crate::error::Error;
+use crate::measure::deposit::{ColumnResults, Profile};
 use crate::measure::runout::runout;
 use crate::measure::{FlumeMonitor, FlumeResults};
 use crate::output::{EnergyFractions, Provenance, Summary, TimeSeries};
@@ -48,7 +49,7 @@ pub struct RunOutcome {
 /// Builds the simulation of a validated scenario (for a flume with an assembly: the poured,
 /// unsettled tank) and checks its time step against the shortest contact.
 pub fn prepare(scenario: &Scenario) -> Result<(Simulation, ContactTime), Error> {
-    let sim = match &scenario.flume {
+    let sim = match scenario.flume_spec() {
         Some(_) => {
             let l = layout(scenario, None)?;
             Simulation::with_layout(scenario, l.templates, l.walls)
@@ -76,7 +77,7 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
         source,
         options,
     };
-    if scenario.flume.is_some() {
+    if scenario.flume_spec().is_some() {
         return flume::run(&cx);
     }
     let (mut sim, contact) = prepare(scenario)?;
@@ -101,11 +102,14 @@ struct Context<'a> {
     options: &'a RunOptions,
 }
 
-/// What a flume run adds to its outputs.
+/// What a flume or column run adds to its outputs.
 struct FlumeEnd<'a> {
-    results: FlumeResults,
-    monitor: &'a FlumeMonitor,
+    /// `at_rest` or `max_time`.
     stop_reason: &'static str,
+    /// A flume's measurements and the monitor that took them.
+    flume: Option<(FlumeResults, &'a FlumeMonitor)>,
+    /// A column's deposit: results, L_f (m) and profile.
+    column: Option<(ColumnResults, f64, Profile)>,
 }
 
 /// The plan of a run for the scenario's duration, without rest or measurements.
@@ -173,8 +177,16 @@ impl Context<'_> {
             (None, Some(f)) => f.stop_reason.to_owned(),
             (None, None) => "completed".to_owned(),
         };
+        let (flume, column) = match flume {
+            Some(f) => (f.flume, f.column),
+            None => (None, None),
+        };
         let (results, monitor) = match flume {
-            Some(f) => (Some(f.results), Some(f.monitor)),
+            Some((r, m)) => (Some(r), Some(m)),
+            None => (None, None),
+        };
+        let (column, deposit) = match column {
+            Some((c, l_f, p)) => (Some(c), Some((l_f, p))),
             None => (None, None),
         };
         let summary = Summary {
@@ -187,10 +199,15 @@ impl Context<'_> {
             total_mass_kg: sim.bodies.total_mass(),
             e0_j: e0,
             energy: EnergyFractions::new(&last, e0, worst),
-            runout_m: runout(
-                &sim.bodies,
-                &sim.spheres,
-                scenario.output.runout_mass_fraction,
+            runout_m: deposit.as_ref().map_or_else(
+                || {
+                    runout(
+                        &sim.bodies,
+                        &sim.spheres,
+                        scenario.output.runout_mass_fraction,
+                    )
+                },
+                |d| d.0,
             ),
             contact_duration_s: contact.t_c,
             dt_over_contact_duration: contact.dt_over_tc,
@@ -201,9 +218,16 @@ impl Context<'_> {
             particle_steps_per_second: sim.bodies.len() as f64 * sim.step as f64
                 / end.wall_time.max(1e-9),
             flume: results,
+            column,
         };
         if let Some(dir) = &options.out_dir {
-            files::write(dir, &summary, &end.series, &mut sim, monitor)?;
+            files::write(
+                dir,
+                &summary,
+                &end.series,
+                &mut sim,
+                (monitor, deposit.as_ref().map(|d| &d.1)),
+            )?;
         }
         let closed = recorder.map_or(Ok(()), Recorder::close);
         if let Some(e) = end.failure {

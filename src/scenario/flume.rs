@@ -253,7 +253,7 @@ pub struct SettleSpec {
 
 macro_rules! defaults {
     ($($name:ident: $ty:ty = $value:expr;)*) => {
-        $(fn $name() -> $ty { $value })*
+        $(pub(super) fn $name() -> $ty { $value })*
     };
 }
 
@@ -291,6 +291,26 @@ defaults! {
     default_settle_threshold: f64 = 1e-5;
     default_settle_hold: f64 = 0.05;
     default_settle_max_time: f64 = 3.0;
+}
+
+impl Default for FlumeSpec {
+    fn default() -> Self {
+        Self {
+            width: default_width(),
+            half_width: false,
+            upstream: default_upstream(),
+            downstream: default_downstream(),
+            plain_length: default_plain_length(),
+            base_thickness: default_base_thickness(),
+            bed_material: default_bed_material(),
+            wall_material: default_wall_material(),
+            tank: TankSpec::default(),
+            roughness: RoughnessSpec::default(),
+            dam: None,
+            measure: MeasureSpec::default(),
+            rest: RestSpec::default(),
+        }
+    }
 }
 
 impl Default for TankSpec {

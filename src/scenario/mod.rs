@@ -4,13 +4,16 @@
 //! out in full (`slitflow check`, and `provenance.scenario` in every summary), so a reader sees
 //! every number a run used.
 
+mod column;
 mod error;
 mod flume;
 mod load;
 mod spec;
 mod validate;
+mod validate_column;
 mod validate_flume;
 
+pub use column::{lube_runout, ColumnSpec, DepositSpec};
 pub use error::ScenarioError;
 pub use flume::*;
 pub use load::{

@@ -1,7 +1,9 @@
 //! The typed scenario. Units: m, s, kg, Pa, rad.
 
+use super::column::ColumnSpec;
 use super::flume::{AssemblySpec, FlumeSpec};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
 /// A whole run: time stepping, materials and their pair coefficients, bodies, static geometry
 /// and outputs.
@@ -39,10 +41,25 @@ pub struct Scenario {
     /// The paper's flume, built as walls beside `walls` (REFERENCE.md section 3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flume: Option<FlumeSpec>,
-    /// A granular assembly poured into the flume's tank, settled, then released
-    /// (REFERENCE.md section 2).
+    /// A column collapse (the paper's calibration): the assembly poured as a column behind
+    /// a gate on a level bed, released at once (REFERENCE.md section 5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub column: Option<ColumnSpec>,
+    /// A granular assembly poured into the flume's tank or the column, settled, then
+    /// released (REFERENCE.md section 2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub assembly: Option<AssemblySpec>,
+}
+
+impl Scenario {
+    /// The flume the run is built on: the `[flume]`, or the level flume of a `[column]`.
+    pub fn flume_spec(&self) -> Option<Cow<'_, FlumeSpec>> {
+        match (&self.flume, &self.column) {
+            (Some(f), _) => Some(Cow::Borrowed(f)),
+            (None, Some(c)) => Some(Cow::Owned(c.flume())),
+            (None, None) => None,
+        }
+    }
 }
 
 /// Time stepping.

@@ -156,15 +156,25 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         wall_materials.insert(f.bed_material.as_str());
         wall_materials.insert(f.wall_material.as_str());
     }
+    if let Some(c) = &s.column {
+        v.ensure(
+            s.flume.is_none(),
+            "column",
+            "a scenario has a [flume] or a [column], not both",
+        )?;
+        super::validate_column::column(&v, c, &known)?;
+        wall_materials.insert(c.bed_material.as_str());
+        wall_materials.insert(c.wall_material.as_str());
+    }
     if let Some(a) = &s.assembly {
-        let flume = s.flume.as_ref().ok_or_else(|| {
+        let flume = s.flume_spec().ok_or_else(|| {
             ScenarioError::new(
                 file,
                 "assembly",
-                "an [assembly] is poured into a [flume]; the scenario has none",
+                "an [assembly] is poured into a [flume] or a [column]; the scenario has neither",
             )
         })?;
-        super::validate_flume::assembly(&v, a, flume, &known)?;
+        super::validate_flume::assembly(&v, a, &flume, &known)?;
         particle_materials.insert(a.material.as_str());
     }
 

@@ -6,12 +6,12 @@ use super::table::RunRow;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
-/// (b/d_max, T) of the runs with a built dam, by shape (the assembly's name).
-pub type TrappingPoints = BTreeMap<String, Vec<(f64, f64)>>;
+/// Points (x, y) of runs by shape (the assembly's name): (b/d_max, T), (a, [L]).
+pub type ShapePoints = BTreeMap<String, Vec<(f64, f64)>>;
 
 /// The trapping efficiency of every run of `rows` with a built dam, by shape.
-pub fn trapping_points(rows: &[RunRow]) -> TrappingPoints {
-    let mut by_shape = TrappingPoints::new();
+pub fn trapping_points(rows: &[RunRow]) -> ShapePoints {
+    let mut by_shape = ShapePoints::new();
     let built = |r: &&RunRow| r.get("dam.built") == Some(&serde_json::Value::Bool(true));
     for r in rows.iter().filter(built) {
         if let (Some(b), Some(t)) = (r.number("dam.b_over_dmax"), r.number("trapping_efficiency")) {

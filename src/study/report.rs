@@ -1,7 +1,8 @@
-//! The paper's results (REFERENCE.md section 5; paper Fig. 7, Fig. 8 and Table 3) beside the
-//! measured values of the runs given.
+//! The paper's results (REFERENCE.md section 5; paper Fig. 2, Fig. 7, Fig. 8, Table 3 and
+//! the angles of repose) beside the measured values of the runs given.
 
 use super::table::RunRow;
+use crate::scenario::lube_runout;
 use std::fmt::Write;
 
 /// One target: what it is, the summary path it is read from, and the paper's value.
@@ -42,6 +43,10 @@ const TABLE_3_PATHS: [(&str, &str); 5] = [
     ("h / d", "front.h_over_d"),
     ("inertial number I", "front.inertial_number"),
 ];
+
+/// The angles of repose of the a = 1 columns, deg (REFERENCE.md section 5).
+const ANGLES_OF_REPOSE: &[(&str, f64)] =
+    &[("A-1", 16.0), ("A-2", 25.0), ("A-3", 26.0), ("A-4", 23.0)];
 
 /// The paper's range of trapping efficiency at a spacing: b/d_max 0 and 1: 82-100 %;
 /// 7: 26-57 % (every shape; REFERENCE.md section 5).
@@ -107,9 +112,29 @@ pub fn report(rows: &[RunRow]) -> String {
                 );
             }
         }
-        if let Some((_, values)) = TABLE_3.iter().find(|(s, _)| *s == shape) {
+        let flume = row.get("model").is_some();
+        if let Some((_, values)) = TABLE_3.iter().find(|(s, _)| *s == shape && flume) {
             for ((what, path), paper) in TABLE_3_PATHS.iter().zip(values) {
                 line(&mut out, what, row.number(path), *paper);
+            }
+        }
+        if let Some(a) = row.number("aspect_ratio") {
+            let paper = ANGLES_OF_REPOSE.iter().find(|(s, _)| *s == shape);
+            if let (Some((_, phi)), true) = (paper, (a - 1.0).abs() < 0.25) {
+                line(
+                    &mut out,
+                    "angle of repose, deg",
+                    row.number("angle_of_repose_deg"),
+                    *phi,
+                );
+            }
+            if let Some(l) = lube_runout(a) {
+                line(
+                    &mut out,
+                    "runout [L] (Lube et al. 2005)",
+                    row.number("runout_normalized"),
+                    l,
+                );
             }
         }
         if let (Some(b), Some(t)) = (b, row.number("trapping_efficiency")) {
