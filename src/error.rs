@@ -42,6 +42,24 @@ pub enum Error {
     /// A command-line argument is invalid (exit code 2).
     #[error("{0}")]
     Usage(String),
+    /// A checkpoint could not be written or read (exit code 1).
+    #[error("checkpoint: {0}")]
+    Checkpoint(String),
+    /// A signal stopped the run, after a checkpoint when it writes them (exit code 128 + the
+    /// signal's number).
+    #[error("interrupted by signal {signal} at step {step}{}", match checkpoint {
+        Some(p) => format!("; checkpoint {}: continue with slitflow run --resume {}",
+            p.display(), p.parent().map_or_else(|| ".".into(), |d| d.display().to_string())),
+        None => String::new(),
+    })]
+    Interrupted {
+        /// The signal's number (2: SIGINT, 15: SIGTERM).
+        signal: i32,
+        /// The step it stopped before.
+        step: u64,
+        /// The checkpoint written then.
+        checkpoint: Option<PathBuf>,
+    },
 }
 
 impl Error {
@@ -53,7 +71,9 @@ impl Error {
             | Error::Unstable { .. }
             | Error::Settle(_)
             | Error::Record(_)
-            | Error::Plot(_) => 1,
+            | Error::Plot(_)
+            | Error::Checkpoint(_) => 1,
+            Error::Interrupted { signal, .. } => 128 + signal,
         }
     }
 

@@ -10,6 +10,7 @@
 pub mod assembly;
 pub mod bench;
 pub mod body;
+pub mod checkpoint;
 pub mod cli;
 pub mod compare;
 pub mod contact;

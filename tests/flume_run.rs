@@ -7,12 +7,14 @@
 
 mod common;
 
+use slitflow::checkpoint::Checkpoint;
 use slitflow::compare::{compare, Tolerances, FLUME_TOLERANCES};
 use slitflow::plot::{plot, Columns, SIZE};
 use slitflow::run::{self, RunOptions};
 use slitflow::scenario::{self, EngineKind, Scenario};
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, OnceLock};
 
 const QUICK: &str = include_str!("../scenarios/quick/a1-b3.toml");
 
@@ -255,6 +257,87 @@ fn files_of_a_flume_run(out: &Path, summary: &slitflow::output::Summary) {
         report.contains("front velocity at the dam") && report.contains("trapping efficiency"),
         "{report}"
     );
+}
+
+/// A release stopped by a signal (the flag its handler raises) just after a checkpoint at
+/// 0.7 s, past the cut into portions ([t] = 1.4) and before the front reaches the dam, then
+/// resumed from that checkpoint, measures what the release that never stopped measures, to
+/// the bit: the front, its arrival and the gauge, the crossings, the force on the posts, the
+/// portions and the energy.
+#[test]
+fn a_release_stopped_and_resumed_measures_the_same() {
+    let mut s = quick(&["simulation.duration=1.5", "output.checkpoint_interval=0.7"]);
+    s.assembly.as_mut().unwrap().settled = Some(tank().display().to_string());
+    let options = |out: &Path| RunOptions {
+        base_dir: ".".into(),
+        out_dir: Some(out.to_path_buf()),
+        ..RunOptions::default()
+    };
+    let full = folder("unstopped");
+    run::run(&s, "quick", &options(&full)).unwrap();
+
+    let part = folder("stopped");
+    let stop = Arc::new(AtomicUsize::new(0));
+    let raise = {
+        let (stop, first) = (stop.clone(), part.join("checkpoint-a.bin"));
+        std::thread::spawn(move || {
+            while !first.exists() {
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
+            stop.store(2, Ordering::Relaxed);
+        })
+    };
+    let stopped = run::run(
+        &s,
+        "quick",
+        &RunOptions {
+            stop: Some(stop),
+            ..options(&part)
+        },
+    );
+    raise.join().unwrap();
+    assert!(
+        matches!(
+            stopped,
+            Err(slitflow::error::Error::Interrupted { signal: 2, .. })
+        ),
+        "stopped by the flag"
+    );
+    let (checkpoint, _) = Checkpoint::newest(&part).unwrap().unwrap();
+    let monitor = checkpoint.monitor.as_ref().unwrap();
+    assert!(
+        monitor.portions().is_some(),
+        "the portions are cut before the checkpoint"
+    );
+    let resumed = run::run(
+        &s,
+        "quick",
+        &RunOptions {
+            resume: Some(checkpoint),
+            ..options(&part)
+        },
+    )
+    .unwrap();
+    assert!(
+        resumed.summary.flume.as_ref().unwrap().front.is_some(),
+        "the front arrives after it"
+    );
+    let summary = |dir: &Path| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        let o = v.as_object_mut().unwrap();
+        o.remove("wall_time_s");
+        o.remove("particle_steps_per_second");
+        v
+    };
+    assert_eq!(summary(&part), summary(&full));
+    for f in ["bodies.csv", "energy.csv", "front.csv", "dam_force.csv"] {
+        assert!(
+            std::fs::read(part.join(f)).unwrap() == std::fs::read(full.join(f)).unwrap(),
+            "{f} differs from the unstopped release's"
+        );
+    }
 }
 
 #[test]

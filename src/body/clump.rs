@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 /// alpha = l / r with l the distance from the clump centre to its far edge and r the
 /// constituent radius; the clump keeps the replaced sphere's length, l = R, so r = R / alpha
 /// and the centres are s = 2 r (alpha - 1) apart. alpha = 1 is the sphere itself.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ClumpGeometry {
     /// Radius R of the replaced sphere, m.
     pub replaced_radius: f64,

@@ -5,7 +5,7 @@ use crate::parallel;
 
 /// State of all bodies. Orientations map the body's principal frame to the world, so the
 /// inertia tensor is diagonal in the body frame.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct BodySet {
     /// Centre of mass, m.
     pub position: Vec<Vec3>,

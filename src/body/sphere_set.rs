@@ -6,7 +6,7 @@ use crate::math::Vec3;
 use rayon::prelude::*;
 
 /// Every sphere of every body, as flat arrays. A body's spheres are contiguous.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct SphereSet {
     /// The body each sphere belongs to.
     pub body: Vec<BodyIndex>,

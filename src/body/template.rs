@@ -5,7 +5,7 @@ use crate::material::MaterialId;
 use crate::math::{Quat, Vec3};
 
 /// One body to create: its shape, pose, motion and material.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BodyTemplate {
     /// Shape: the replaced sphere and the aspect ratio.
     pub shape: ClumpGeometry,

@@ -1,5 +1,7 @@
 //! The command line: `slitflow run`, `check`, `bench` and `compare`.
 
+mod resume;
+
 use crate::bench;
 use crate::compare::{self, ToleranceKind, Tolerances};
 use crate::error::Error;
@@ -44,6 +46,14 @@ pub enum Command {
         /// Print the wall-clock time of each stage of the step.
         #[arg(long)]
         profile: bool,
+        /// Continue the run in DIR from its newest checkpoint (its scenario, overrides and
+        /// seed are the checkpoint's; the outputs go to DIR).
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["scenario", "restart"])]
+        resume: Option<PathBuf>,
+        /// Start over when the output folder holds a checkpoint (removing it), instead of
+        /// resuming a checkpoint of the same scenario or refusing one of another.
+        #[arg(long)]
+        restart: bool,
         /// Changes to the scenario.
         #[command(flatten)]
         overrides: Overrides,
@@ -264,22 +274,50 @@ fn execute(command: Command) -> Result<bool, Error> {
             quiet,
             threads: _,
             profile,
+            resume,
+            restart,
             overrides,
         } => {
-            let (s, source) = load(
-                scenario.as_deref(),
-                DEFAULT_SCENARIO,
-                DEFAULT_SCENARIO_NAME,
-                &overrides,
-            )?;
+            let (s, source, set, checkpoint, out, base) = match resume {
+                Some(dir) => {
+                    if overrides.engine.is_some() || !overrides.set.is_empty() {
+                        return Err(Error::Usage(
+                            "--resume continues a run as it was: no --set or --engine".into(),
+                        ));
+                    }
+                    let (c, p) = resume::resumed(&dir)?;
+                    let base = dir.clone();
+                    (
+                        p.scenario,
+                        p.scenario_source,
+                        p.overrides,
+                        Some(c),
+                        dir,
+                        base,
+                    )
+                }
+                None => {
+                    let (s, source) = load(
+                        scenario.as_deref(),
+                        DEFAULT_SCENARIO,
+                        DEFAULT_SCENARIO_NAME,
+                        &overrides,
+                    )?;
+                    let c = resume::checkpoint_for(&s, &out, restart)?;
+                    let base = scenario
+                        .as_deref()
+                        .map_or_else(|| out.clone(), |p| base_dir(Some(p)));
+                    (s, source, overrides.set, c, out, base)
+                }
+            };
             let options = RunOptions {
                 out_dir: Some(out.clone()),
                 record: !no_record,
                 progress: progress(quiet),
-                overrides: overrides.set,
-                base_dir: scenario
-                    .as_deref()
-                    .map_or_else(|| out.clone(), |p| base_dir(Some(p))),
+                overrides: set,
+                base_dir: base,
+                resume: checkpoint,
+                stop: Some(resume::stop_on_signals()?),
             };
             let outcome = run::run(&s, &source, &options)?;
             let m = &outcome.summary;
@@ -354,6 +392,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                 progress: progress(quiet),
                 overrides: overrides.set,
                 base_dir: base_dir(Some(&scenario)),
+                ..RunOptions::default()
             };
             let target = out
                 .or_else(|| {

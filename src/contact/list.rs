@@ -7,7 +7,7 @@ use crate::body::SphereIndex;
 
 /// Candidate pairs of a sphere (first) with a partner (second: another sphere of higher index,
 /// or a wall), sorted, with per-pair coefficients and tangential history.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct ContactList {
     /// (sphere, partner) pairs, sorted.
     pub pairs: Vec<(SphereIndex, u32)>,

@@ -6,6 +6,7 @@ use crate::math::Vec3;
 use rayon::prelude::*;
 
 /// Positions and walls at the last rebuild, and the skin, m.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SkinTracker {
     skin: f64,
     reference: Vec<Vec3>,

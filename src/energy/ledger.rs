@@ -2,10 +2,10 @@
 //! losses to damping and friction, split into particle-particle and particle-channel
 //! contacts (paper Eq. 8-12; REFERENCE.md section 4). Walls of every kind count as channel.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Energy terms of the contacts at one instant, J.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepEnergy {
     /// Elastic energy stored in all contacts (paper Eq. 10).
     pub elastic: f64,
@@ -22,7 +22,7 @@ pub struct StepEnergy {
 }
 
 /// One row of the energy time series, J (and the dimensionless closure error).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergySample {
     /// Step number.
     pub step: u64,
@@ -76,7 +76,7 @@ impl EnergySample {
 }
 
 /// Cumulative losses and the initial energy E_0.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergyLedger {
     /// Initial total energy E_0, J: the total of the first sample (E_p before release when
     /// the bodies start at rest, as in the paper).

@@ -6,7 +6,7 @@ use super::profile::Profile;
 use crate::scenario::{DamSpec, Toe};
 
 /// The dam as built.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dam {
     /// Slit width b, m.
     pub b: f64,

@@ -14,7 +14,7 @@ use crate::math::Vec3;
 use crate::scenario::{FlumeSpec, WallSpec};
 
 /// The flume of a scenario: its profile, lateral extent, dam and walls.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Flume {
     /// The scenario section it was built from.
     pub spec: FlumeSpec,

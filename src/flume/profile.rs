@@ -8,7 +8,7 @@ use crate::scenario::FlumeSpec;
 pub type Xz = [f64; 2];
 
 /// One straight section of the bed surface (the top of its base).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Section {
     /// Upstream end of the surface, m.
     pub start: Xz,
@@ -56,7 +56,7 @@ impl Section {
 }
 
 /// The three sections, upstream first. The plain's surface is z = 0 from x = 0.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Profile {
     /// Upper flume, lower flume, plain.
     pub sections: [Section; 3],

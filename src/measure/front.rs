@@ -23,7 +23,7 @@ pub fn leading_edge(edges: &[f64], mass: &[f64], fraction: f64) -> f64 {
 }
 
 /// The flow in the gauge window at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct GaugeReading {
     /// Mass-weighted mean velocity along the bed of the bodies in the window, m/s.
     pub velocity: f64,
@@ -36,7 +36,7 @@ pub struct GaugeReading {
 }
 
 /// The window [s_lo, s_hi] (m) of the gauge and how depth is read in it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Gauge {
     /// Upstream end, m.
     pub s_lo: f64,

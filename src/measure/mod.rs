@@ -18,10 +18,10 @@ use crate::flume::{BedPosition, Dam, Flume};
 use crate::output::TimeSeries;
 use crate::scenario::MeasureSpec;
 use crate::simulation::Simulation;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One row of `front.csv`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FrontRow {
     /// Time since the start of the release run, s.
     pub time: f64,
@@ -34,7 +34,7 @@ pub struct FrontRow {
 }
 
 /// One row of `dam_force.csv`: the force of the flow on each post along the flow, N.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ForceRow {
     /// Time, s.
     pub time: f64,
@@ -43,7 +43,7 @@ pub struct ForceRow {
 }
 
 /// The flow as the front reached the dam.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FrontArrival {
     /// [t] at which the front reached the dam: the instant at which `front_mass_fraction` of
     /// the mass has come (at some time) within the arrival gap of the dam's upstream face.
@@ -115,6 +115,7 @@ pub struct FlumeResults {
 }
 
 /// Measures a flume run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FlumeMonitor {
     flume: Flume,
     spec: MeasureSpec,

@@ -2,7 +2,7 @@
 //! threshold for a hold time (paper: the system is static when E_k is about 0).
 
 /// Watches E_k / E_ref over time.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RestDetector {
     threshold: f64,
     hold: f64,

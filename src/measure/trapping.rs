@@ -3,10 +3,10 @@
 //! posts) or over them.
 
 use crate::flume::BedPosition;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a body last crossed the dam's upstream face.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 enum Side {
     Upstream,
     ThroughSlits,
@@ -14,7 +14,7 @@ enum Side {
 }
 
 /// Follows every body across the dam's upstream face.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Trapping {
     face_s: f64,
     height: f64,
@@ -22,7 +22,7 @@ pub struct Trapping {
 }
 
 /// Mass fractions at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TrappingFractions {
     /// T: mass upstream of the dam's upstream face / total mass.
     pub trapping_efficiency: f64,

@@ -1,11 +1,11 @@
 //! Provenance carried by every output file.
 
 use crate::scenario::Scenario;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Where an output came from: code version, source revision, the scenario in full (every
 /// default filled in) and the seed.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Provenance {
     /// slitflow version.
     pub slitflow_version: String,

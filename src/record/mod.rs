@@ -113,8 +113,10 @@ pub fn recording_id(provenance: &Provenance) -> String {
 }
 
 impl Recorder {
-    /// Opens `dir/recording.rrd` and logs the blueprint, the provenance and the static
-    /// geometry of `sim`.
+    /// Opens the recording of a run in `dir` and logs the blueprint, the provenance and the
+    /// static geometry of `sim`: `recording.rrd`, or for a run resumed from a checkpoint
+    /// `recording-<step>.rrd` from that step on (the same recording id, so the viewer
+    /// shows the files opened together as one recording).
     pub fn create(
         dir: &Path,
         provenance: &Provenance,
@@ -122,7 +124,10 @@ impl Recorder {
         scene: &Scene,
     ) -> Result<Self, Error> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        let path = dir.join(RECORDING_FILE);
+        let path = match sim.step {
+            0 => dir.join(RECORDING_FILE),
+            n => dir.join(format!("recording-{n}.rrd")),
+        };
         let family = Family::of(&provenance.scenario);
         let fail = |e: &dyn std::fmt::Display| failed(&path, e);
         let id = recording_id(provenance);

@@ -3,7 +3,7 @@
 //! the dam and the run ends at rest or at the scenario's duration.
 
 use super::time_loop::{self, Plan, Rest};
-use super::{announce, checked, Context, FlumeEnd, RunOptions, RunOutcome};
+use super::{announce, checked, resumed_layout, Context, FlumeEnd, RunOptions, RunOutcome};
 use crate::assembly::{self, pour, shape, SettledTank};
 use crate::body::BodyTemplate;
 use crate::error::Error;
@@ -12,7 +12,7 @@ use crate::material::MaterialTable;
 use crate::math::Vec3;
 use crate::measure::deposit::{self, Grains, Profile};
 use crate::measure::{FlumeMonitor, RestDetector};
-use crate::output::Provenance;
+use crate::output::{Provenance, TimeSeries};
 use crate::record::Scene;
 use crate::scenario::{ColumnSpec, FlumeSpec, Scenario, WallSpec};
 use crate::simulation::Simulation;
@@ -121,6 +121,9 @@ pub fn settle(
                 }),
                 monitor: None,
                 recorder: None,
+                checkpoint: None,
+                stop: options.stop.as_deref(),
+                series: TimeSeries::default(),
             },
         );
         if let Some(e) = end.failure {
@@ -188,19 +191,25 @@ fn settled_tank(cx: &Context) -> Result<SettledTank, Error> {
 pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
     let scenario = cx.scenario;
     let spec = spec_of(scenario);
-    let tank = match &scenario.assembly {
-        Some(_) => Some(settled_tank(cx)?),
-        None => None,
+    let built = match &cx.options.resume {
+        Some(c) => resumed_layout(c)?,
+        None => {
+            let tank = match &scenario.assembly {
+                Some(_) => Some(settled_tank(cx)?),
+                None => None,
+            };
+            layout(scenario, tank.as_ref())?
+        }
     };
-    let Layout {
-        templates,
-        walls,
-        posts,
-    } = layout(scenario, tank.as_ref())?;
-    let radius = templates.iter().map(|t| t.shape.replaced_radius).collect();
-    let mut sim = Simulation::with_layout(scenario, templates, walls);
+    let radius = built
+        .templates
+        .iter()
+        .map(|t| t.shape.replaced_radius)
+        .collect();
+    let mut sim = Simulation::with_layout(scenario, built.templates.clone(), built.walls.clone());
     let contact = checked(&sim, scenario)?;
     announce(&sim, &contact);
+    let posts = &built.posts;
     let diameters = sim
         .spheres
         .radius
@@ -210,18 +219,27 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
         });
     let gravity = Vec3::from(scenario.simulation.gravity).norm();
     let flume = Flume::new(&spec);
-    let mut monitor = scenario
-        .column
-        .is_none()
-        .then(|| FlumeMonitor::new(flume.clone(), radius, diameters, gravity, posts.clone()));
+    let resume = cx.options.resume.as_ref();
+    let mut monitor = match resume {
+        Some(c) => c.monitor.clone(),
+        None => scenario
+            .column
+            .is_none()
+            .then(|| FlumeMonitor::new(flume.clone(), radius, diameters, gravity, posts.clone())),
+    };
     let d_max = scenario
         .assembly
         .as_ref()
         .map_or(diameters.1, |a| a.diameter[1]);
-    let settled_height = scenario
-        .column
-        .as_ref()
-        .map(|c| column_height(c, &flume, &sim, d_max));
+    let settled_height = match resume {
+        Some(c) => c.origin.settled_height,
+        None => scenario
+            .column
+            .as_ref()
+            .map(|c| column_height(c, &flume, &sim, d_max)),
+    };
+    let mut writer = cx.checkpoints(&built, settled_height);
+    let series = cx.resume(&mut sim);
     let time_unit = match (settled_height, &monitor) {
         (Some(h), _) => (h / gravity).sqrt(),
         (None, m) => m.as_ref().expect("a flume run has a monitor").time_unit(),
@@ -229,7 +247,7 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
     let mut recorder = cx.recorder(
         &sim,
         &Scene {
-            posts: &posts,
+            posts,
             time_unit: Some(time_unit),
         },
     )?;
@@ -237,12 +255,16 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
     let ratio = |r: &crate::energy::EnergySample, e0: f64| r.kinetic / e0;
     let mut plan = super::plan(scenario, cx.options);
     plan.rest = Some(Rest {
-        detector: RestDetector::new(spec.rest.threshold, spec.rest.hold),
+        detector: resume
+            .and_then(|c| c.rest.clone())
+            .unwrap_or_else(|| RestDetector::new(spec.rest.threshold, spec.rest.hold)),
         ratio: &ratio,
     });
     let every = ((spec.measure.interval / dt).round() as u64).max(1);
     plan.monitor = monitor.as_mut().map(|m| (m, every));
     plan.recorder = recorder.as_mut();
+    plan.checkpoint = writer.as_mut();
+    plan.series = series;
     let end = time_loop::run(&mut sim, plan);
     let stop_reason = if end.at_rest { "at_rest" } else { "max_time" };
     let measured = FlumeEnd {

@@ -7,6 +7,10 @@ pub mod time_loop;
 
 pub use flume::{layout, settle, Layout};
 
+use crate::assembly;
+use crate::material::MaterialTable;
+
+use crate::checkpoint::{Checkpoint, Origin, Writer};
 use crate::error::Error;
 use crate::measure::deposit::{ColumnResults, Profile};
 use crate::measure::runout::runout;
@@ -17,6 +21,9 @@ use crate::scenario::Scenario;
 use crate::simulation::Simulation;
 use crate::timestep::{self, ContactTime};
 use std::path::PathBuf;
+use std::sync::atomic::AtomicUsize;
+use std::sync::Arc;
+use std::time::Duration;
 pub use time_loop::Progress;
 use time_loop::{LoopEnd, Plan};
 
@@ -34,6 +41,12 @@ pub struct RunOptions {
     /// Folder that relative paths of the scenario (`assembly.settled`) are taken from: the
     /// scenario file's, or the output folder for the embedded scenario.
     pub base_dir: PathBuf,
+    /// The checkpoint to continue from (of this scenario), instead of starting afresh.
+    pub resume: Option<Checkpoint>,
+    /// The number of the signal that asks the run to stop (0 while none has come): the run
+    /// then writes a checkpoint and its outputs so far and fails with
+    /// [`Error::Interrupted`].
+    pub stop: Option<Arc<AtomicUsize>>,
 }
 
 /// A finished run.
@@ -80,8 +93,19 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
     if scenario.flume_spec().is_some() {
         return flume::run(&cx);
     }
-    let (mut sim, contact) = prepare(scenario)?;
+    let layout = match &options.resume {
+        Some(c) => resumed_layout(c)?,
+        None => Layout {
+            templates: assembly::templates(scenario, &MaterialTable::from_scenario(scenario)),
+            walls: scenario.walls.clone(),
+            posts: Vec::new(),
+        },
+    };
+    let mut sim = Simulation::with_layout(scenario, layout.templates.clone(), layout.walls.clone());
+    let contact = checked(&sim, scenario)?;
     announce(&sim, &contact);
+    let mut writer = cx.checkpoints(&layout, None);
+    let series = cx.resume(&mut sim);
     let mut recorder = cx.recorder(
         &sim,
         &Scene {
@@ -91,8 +115,19 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
     )?;
     let mut plan = plan(scenario, options);
     plan.recorder = recorder.as_mut();
+    plan.checkpoint = writer.as_mut();
+    plan.series = series;
     let end = time_loop::run(&mut sim, plan);
     cx.finish(sim, &contact, (end, recorder), None)
+}
+
+/// The bodies and walls a checkpoint's run was built from.
+fn resumed_layout(c: &Checkpoint) -> Result<Layout, Error> {
+    Ok(Layout {
+        templates: c.origin.templates.clone(),
+        walls: c.origin.walls().map_err(Error::Checkpoint)?,
+        posts: c.origin.posts.clone(),
+    })
 }
 
 /// A run's scenario, where it came from, and how it runs.
@@ -113,7 +148,7 @@ struct FlumeEnd<'a> {
 }
 
 /// The plan of a run for the scenario's duration, without rest or measurements.
-fn plan<'a>(scenario: &Scenario, options: &RunOptions) -> Plan<'a> {
+fn plan<'a>(scenario: &Scenario, options: &'a RunOptions) -> Plan<'a> {
     let dt = scenario.simulation.dt;
     Plan {
         steps: (scenario.simulation.duration / dt).round() as u64,
@@ -122,6 +157,9 @@ fn plan<'a>(scenario: &Scenario, options: &RunOptions) -> Plan<'a> {
         rest: None,
         monitor: None,
         recorder: None,
+        checkpoint: None,
+        stop: options.stop.as_deref(),
+        series: TimeSeries::default(),
     }
 }
 
@@ -140,6 +178,46 @@ impl Context<'_> {
     /// The provenance of the run.
     fn provenance(&self) -> Provenance {
         Provenance::new(self.scenario, self.source, &self.options.overrides)
+    }
+
+    /// The checkpoint writer of a run built from `layout` (and, for a column, of settled
+    /// height `settled_height`, m), when it has an output folder.
+    fn checkpoints(&self, layout: &Layout, settled_height: Option<f64>) -> Option<Writer> {
+        let dir = self.options.out_dir.as_ref()?;
+        let out = &self.scenario.output;
+        let dt = self.scenario.simulation.dt;
+        let origin = Origin::new(
+            &self.provenance(),
+            (&layout.templates, &layout.walls, &layout.posts),
+            settled_height,
+        );
+        Some(Writer::new(
+            dir,
+            origin,
+            out.checkpoint_interval
+                .map(|i| ((i / dt).round() as u64).max(1)),
+            (out.checkpoint_minutes > 0.0)
+                .then(|| Duration::from_secs_f64(60.0 * out.checkpoint_minutes)),
+        ))
+    }
+
+    /// Continues `sim` from the checkpoint being resumed, if any, and returns the energy
+    /// samples taken before it.
+    fn resume(&self, sim: &mut Simulation) -> TimeSeries {
+        match &self.options.resume {
+            Some(c) => {
+                sim.restore(c.state.clone());
+                eprintln!(
+                    "slitflow: resumed at step {} (t = {:.4} s)",
+                    sim.step,
+                    sim.time()
+                );
+                TimeSeries {
+                    rows: c.series.clone(),
+                }
+            }
+            None => TimeSeries::default(),
+        }
     }
 
     /// The recording of the run, when it writes one.
@@ -230,6 +308,11 @@ impl Context<'_> {
             )?;
         }
         let closed = recorder.map_or(Ok(()), Recorder::close);
+        if let Some(dir) = &options.out_dir {
+            if !matches!(end.failure, Some(Error::Interrupted { .. })) {
+                Checkpoint::remove_all(dir)?;
+            }
+        }
         if let Some(e) = end.failure {
             return Err(e);
         }

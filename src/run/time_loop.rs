@@ -7,7 +7,10 @@
 //!    `output.record_interval`, into the recording.
 //!
 //! After the last step all three run once more on the final state, then progress is shown.
+//! Between two steps, when one is due or a signal has come, a checkpoint is written
+//! ([`crate::checkpoint`]); after a signal the loop then stops.
 
+use crate::checkpoint::Writer;
 use crate::energy::EnergySample;
 use crate::error::Error;
 use crate::measure::{FlumeMonitor, RestDetector};
@@ -15,6 +18,7 @@ use crate::output::TimeSeries;
 use crate::record::Recorder;
 use crate::simulation::Simulation;
 use indicatif::{ProgressBar, ProgressStyle};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// When a run counts as at rest: a detector and the ratio it watches.
@@ -39,6 +43,13 @@ pub struct Plan<'a> {
     pub monitor: Option<(&'a mut FlumeMonitor, u64)>,
     /// The recording.
     pub recorder: Option<&'a mut Recorder>,
+    /// The checkpoints.
+    pub checkpoint: Option<&'a mut Writer>,
+    /// The number of the signal that asks the run to stop (0 while none has come), set by a
+    /// signal handler.
+    pub stop: Option<&'a AtomicUsize>,
+    /// The energy samples taken before the first step (those of a resumed run).
+    pub series: TimeSeries,
 }
 
 impl Plan<'_> {
@@ -80,6 +91,28 @@ impl Plan<'_> {
         }
         Ok(at_rest)
     }
+
+    /// Writes a checkpoint before step `n` when one is due or a signal has come; after a
+    /// signal, returns [`Error::Interrupted`].
+    fn checkpoint(&mut self, sim: &Simulation, n: u64, series: &TimeSeries) -> Result<(), Error> {
+        let signal = self.stop.map_or(0, |s| s.load(Ordering::Relaxed));
+        let written = match self.checkpoint.as_deref_mut() {
+            Some(w) if signal != 0 || w.due(n) => {
+                let rest = self.rest.as_ref().map(|r| &r.detector);
+                let monitor = self.monitor.as_ref().map(|(m, _)| &**m);
+                Some(w.write(sim, &series.rows, rest, monitor)?)
+            }
+            _ => None,
+        };
+        match signal {
+            0 => Ok(()),
+            s => Err(Error::Interrupted {
+                signal: s as i32,
+                step: n,
+                checkpoint: written,
+            }),
+        }
+    }
 }
 
 /// How a run shows its progress on stderr.
@@ -109,14 +142,21 @@ pub struct LoopEnd {
     pub wall_time: f64,
 }
 
-/// Steps `sim` by `plan`.
+/// Steps `sim` from its current step to `plan.steps` by `plan`.
 pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
-    let mut series = TimeSeries::default();
+    let mut series = std::mem::take(&mut plan.series);
     let start = Instant::now();
+    let first = sim.step;
     let mut bar: Option<ProgressBar> = None;
     let mut last_line = 0.0;
     let (mut failure, mut at_rest) = (None, false);
-    for n in 0..plan.steps {
+    for n in first..plan.steps {
+        if n > first {
+            if let Err(e) = plan.checkpoint(sim, n, &series) {
+                failure = Some(e);
+                break;
+            }
+        }
         match plan.stages(sim, Some(n), &mut series) {
             Ok(true) => {
                 at_rest = true;
@@ -135,12 +175,14 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
         if n % 200 == 0 {
             match plan.progress {
                 Progress::Quiet => {}
-                Progress::Bar => update_progress(&mut bar, start, n, plan.steps, sim.time()),
+                Progress::Bar => {
+                    update_progress(&mut bar, start, (first, n), plan.steps, sim.time())
+                }
                 Progress::Lines => {
                     let elapsed = start.elapsed().as_secs_f64();
                     if elapsed - last_line >= LINE_EVERY {
                         last_line = elapsed;
-                        let rate = n as f64 / elapsed.max(1e-9);
+                        let rate = (n - first) as f64 / elapsed.max(1e-9);
                         eprintln!(
                             "slitflow: step {n}/{}, t = {:.4} s, {rate:.0} steps/s, at most {:.0} s to go",
                             plan.steps,
@@ -168,7 +210,13 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
     }
 }
 
-fn update_progress(bar: &mut Option<ProgressBar>, start: Instant, n: u64, steps: u64, t: f64) {
+fn update_progress(
+    bar: &mut Option<ProgressBar>,
+    start: Instant,
+    (first, n): (u64, u64),
+    steps: u64,
+    t: f64,
+) {
     if bar.is_none() && start.elapsed() > Duration::from_secs(3) {
         let b = ProgressBar::new(steps);
         b.set_style(
@@ -179,7 +227,7 @@ fn update_progress(bar: &mut Option<ProgressBar>, start: Instant, n: u64, steps:
     }
     if let Some(b) = bar {
         b.set_position(n);
-        let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        let rate = (n - first) as f64 / start.elapsed().as_secs_f64().max(1e-9);
         b.set_message(format!("t = {t:.4} s  {rate:.0} steps/s"));
     }
 }

@@ -149,6 +149,12 @@ pub struct OutputSpec {
     /// Simulated time between two frames of the recording (`recording.rrd`), s.
     #[serde(default = "default_record_interval")]
     pub record_interval: f64,
+    /// Simulated time between two checkpoints, s; none when absent (see `crate::checkpoint`).
+    #[serde(default)]
+    pub checkpoint_interval: Option<f64>,
+    /// Wall-clock minutes between two checkpoints; 0 for none.
+    #[serde(default = "default_checkpoint_minutes")]
+    pub checkpoint_minutes: f64,
 }
 
 impl Default for OutputSpec {
@@ -157,6 +163,8 @@ impl Default for OutputSpec {
             interval: default_output_interval(),
             runout_mass_fraction: default_runout_fraction(),
             record_interval: default_record_interval(),
+            checkpoint_interval: None,
+            checkpoint_minutes: default_checkpoint_minutes(),
         }
     }
 }
@@ -366,6 +374,10 @@ fn default_max_speed() -> f64 {
 
 fn default_output_interval() -> f64 {
     0.01
+}
+
+fn default_checkpoint_minutes() -> f64 {
+    15.0
 }
 
 fn default_record_interval() -> f64 {

@@ -16,6 +16,10 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     v.finite(s.energy.datum, "energy.datum")?;
     v.positive(s.output.interval, "output.interval")?;
     v.positive(s.output.record_interval, "output.record_interval")?;
+    if let Some(i) = s.output.checkpoint_interval {
+        v.positive(i, "output.checkpoint_interval")?;
+    }
+    v.non_negative(s.output.checkpoint_minutes, "output.checkpoint_minutes")?;
     v.ensure(
         s.output.runout_mass_fraction > 0.0 && s.output.runout_mass_fraction < 1.0,
         "output.runout_mass_fraction",

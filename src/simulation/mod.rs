@@ -3,9 +3,11 @@
 
 mod forces;
 mod profile;
+mod state;
 pub mod step;
 
 pub use profile::StageTimes;
+pub use state::SimState;
 
 use crate::assembly;
 use crate::body::{BodySet, BodyTemplate, SphereSet};

@@ -18,7 +18,7 @@ use super::kernel::ContactGeometry;
 use crate::math::Vec3;
 
 /// Coefficients of one contact pair, mixed once when the pair becomes a candidate.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairParams {
     /// Normal stiffness K_n, N/m.
     pub kn: f64,

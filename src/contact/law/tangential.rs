@@ -5,7 +5,7 @@ use crate::math::Vec3;
 
 /// The history one contact keeps: the tangential force on sphere `A`, N. Zero for a new
 /// contact; reset to zero on separation.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct History {
     /// Tangential force on `A`, N.
     pub force: Vec3,
