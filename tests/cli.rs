@@ -419,3 +419,84 @@ fn sweep_runs_every_case_and_tabulates_them() {
     assert_eq!(fit.status.code(), Some(2), "no flume runs to fit");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn sweep_on_a_cluster_emits_job_arrays_runs_tasks_and_reports_status() {
+    let dir = temp("slurm");
+    let cases = dir.join("cases");
+    std::fs::create_dir_all(&cases).unwrap();
+    let text = slitflow::scenario::COLUMN_COLLAPSE.replace("duration = 1.5", "duration = 0.01");
+    std::fs::write(cases.join("one.toml"), &text).unwrap();
+    std::fs::write(cases.join("two.toml"), text.replace("seed = 7", "seed = 8")).unwrap();
+    let out = dir.join("cluster");
+    let out_s = out.to_str().unwrap();
+    let o = slitflow(&[
+        "sweep",
+        cases.to_str().unwrap(),
+        "--out",
+        out_s,
+        "--emit",
+        "slurm",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let script = std::fs::read_to_string(out.join("run.slurm")).unwrap();
+    for line in [
+        "#SBATCH --array=0-1",
+        "#SBATCH --requeue",
+        "#SBATCH --signal=B:TERM@300",
+        "--task \"$SLURM_ARRAY_TASK_ID\"",
+    ] {
+        assert!(script.contains(line), "{line} missing from\n{script}");
+    }
+    assert!(
+        !out.join("settle.slurm").exists(),
+        "no shared tank to settle"
+    );
+    let submit = std::fs::read_to_string(out.join("submit.sh")).unwrap();
+    assert!(submit.contains("sbatch run.slurm"), "{submit}");
+    assert!(!out.join("one").exists(), "emitting runs nothing");
+
+    let status = || {
+        let o = slitflow(&["sweep", "--status", out_s]);
+        assert!(o.status.success());
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let line = |table: &str, case: &str| {
+        table
+            .lines()
+            .find(|l| l.ends_with(&format!("{case}.toml")))
+            .unwrap_or_else(|| panic!("{case} missing from\n{table}"))
+            .to_owned()
+    };
+    let before = status();
+    assert!(line(&before, "one").starts_with("missing"), "{before}");
+    assert!(line(&before, "two").starts_with("missing"), "{before}");
+
+    // Task 1 is the second case (files sorted): it runs, into its folder and log.
+    let o = slitflow(&["sweep", "--out", out_s, "--task", "1"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = out.join("two").join("summary.json");
+    assert!(summary.exists());
+    let log = std::fs::read_to_string(out.join("two.log")).unwrap();
+    assert!(log.contains("wrote"), "{log}");
+    let after = status();
+    assert!(line(&after, "one").starts_with("missing"), "{after}");
+    assert!(
+        line(&after, "two").starts_with("done (completed)"),
+        "{after}"
+    );
+
+    // Run again (a requeued or resubmitted task), a done case ends at once.
+    let written = std::fs::metadata(&summary).unwrap().modified().unwrap();
+    let o = slitflow(&["sweep", "--out", out_s, "--task", "1"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is done"));
+    assert_eq!(
+        std::fs::metadata(&summary).unwrap().modified().unwrap(),
+        written
+    );
+
+    let o = slitflow(&["sweep", "--out", out_s, "--task", "2"]);
+    assert_eq!(o.status.code(), Some(2), "no task 2 in a sweep of two");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,10 +1,8 @@
 //! A checkpoint on disk: a frame of magic, payload length and CRC-32 around the payload, so
 //! a file cut short or damaged is recognised; two slots written in turn, each atomically
-//! (temporary file, fsync, rename, fsync of the folder), so one whole checkpoint survives a
-//! kill at any moment.
+//! ([`crate::output::write_atomically`]: temporary file, fsync, rename, fsync of the folder),
+//! so one whole checkpoint survives a kill at any moment.
 
-use crate::error::Error;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The first bytes of a checkpoint file (format version 1).
@@ -41,27 +39,6 @@ pub fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
         return Err("checksum mismatch".into());
     }
     Ok(payload)
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file beside it, flushed to disk, renamed
-/// over it, and the folder synced.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let tmp = path.with_extension("tmp");
-    let io = |p: &Path| {
-        let p = p.to_path_buf();
-        move |e| Error::io(p, e)
-    };
-    let mut f = std::fs::File::create(&tmp).map_err(io(&tmp))?;
-    f.write_all(bytes).map_err(io(&tmp))?;
-    f.sync_all().map_err(io(&tmp))?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(io(path))?;
-    if let Some(dir) = path.parent() {
-        if let Ok(d) = std::fs::File::open(dir) {
-            d.sync_all().map_err(io(dir))?;
-        }
-    }
-    Ok(())
 }
 
 /// The slot files of `dir` that exist.

@@ -16,7 +16,7 @@ use crate::body::BodyTemplate;
 use crate::energy::EnergySample;
 use crate::error::Error;
 use crate::measure::{FlumeMonitor, RestDetector};
-use crate::output::Provenance;
+use crate::output::{write_atomically, Provenance};
 use crate::scenario::{Scenario, WallSpec};
 use crate::simulation::{SimState, Simulation};
 use serde::{Deserialize, Serialize};
@@ -190,7 +190,7 @@ impl Writer {
             .map_err(|e| Error::Checkpoint(format!("encoding: {e}")))?;
         std::fs::create_dir_all(&self.dir).map_err(|e| Error::io(&self.dir, e))?;
         let path = self.dir.join(file::SLOTS[self.next_slot]);
-        file::write_atomic(&path, &file::frame(&payload))?;
+        write_atomically(&path, &file::frame(&payload))?;
         self.next_slot = 1 - self.next_slot;
         self.last_wall = Instant::now();
         Ok(path)

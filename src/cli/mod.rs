@@ -8,7 +8,7 @@ use crate::error::Error;
 use crate::parallel;
 use crate::run::{self, Progress, RunOptions};
 use crate::scenario::{self, EngineKind, Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
-use crate::study::{fit, report, sweep, table};
+use crate::study::{fit, report, slurm, status, sweep, table};
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -80,7 +80,7 @@ pub enum Command {
     /// OUT/sweep.csv with a row per case.
     Sweep {
         /// Scenario files or folders.
-        #[arg(required = true)]
+        #[arg(required_unless_present_any = ["status", "task", "settle_task"])]
         scenarios: Vec<PathBuf>,
         /// Output folder: a folder per case, the table and the logs.
         #[arg(long, default_value = "sweep")]
@@ -91,6 +91,21 @@ pub enum Command {
         /// Override a field of every scenario, `key.path=value` (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Write the sweep as job arrays (OUT/run.slurm, settle.slurm, submit.sh) with its
+        /// manifest, instead of running it here.
+        #[arg(long, value_enum, conflicts_with_all = ["status", "task", "settle_task"])]
+        emit: Option<Emit>,
+        /// Run job N of the manifest in OUT (a Slurm array task); a case already done ends at
+        /// once, one with a checkpoint resumes.
+        #[arg(long, value_name = "N", conflicts_with_all = ["scenarios", "status", "settle_task"])]
+        task: Option<usize>,
+        /// Settle tank N of the manifest in OUT (a Slurm array task).
+        #[arg(long, value_name = "N", conflicts_with_all = ["scenarios", "status"])]
+        settle_task: Option<usize>,
+        /// Print where each job of the sweep in DIR stands: done, stopped (resumable),
+        /// running, failed or missing.
+        #[arg(long, value_name = "DIR", conflicts_with = "scenarios")]
+        status: Option<PathBuf>,
     },
     /// Fit T = a1 exp(-a2 b/d_max) + a3 (paper Eq. 13) per shape to finished flume runs.
     Fit {
@@ -169,6 +184,13 @@ pub struct Overrides {
     set: Vec<String>,
 }
 
+/// Where `slitflow sweep --emit` writes the sweep for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Emit {
+    /// Slurm job arrays.
+    Slurm,
+}
+
 /// Runs the command line; returns the process exit code (0 success, 2 bad input, 1 failure).
 pub fn main() -> i32 {
     let cli = Cli::parse();
@@ -194,6 +216,23 @@ pub fn main() -> i32 {
             e.exit_code()
         }
     }
+}
+
+/// Runs job `n` of `jobs` (the runs of the manifest in `out`, or its settlings when
+/// `settle`) in place of this process; a job already done ends at once.
+fn sweep_task(jobs: &[sweep::Job], n: usize, out: &Path, settle: bool) -> Result<bool, Error> {
+    let job = jobs.get(n).ok_or_else(|| {
+        Error::Usage(format!(
+            "{}: has {} such jobs, no job {n}",
+            out.join(sweep::MANIFEST).display(),
+            jobs.len()
+        ))
+    })?;
+    if let status::State::Done(reason) = status::of(job, settle)? {
+        eprintln!("sweep: {} is done ({reason})", job.label);
+        return Ok(true);
+    }
+    Err(sweep::exec(job))
 }
 
 /// Loads the scenario at `path` (or the embedded one) with the `--set` and `--engine`
@@ -417,13 +456,44 @@ fn execute(command: Command) -> Result<bool, Error> {
             Ok(true)
         }
         Command::Sweep {
+            status: Some(dir), ..
+        } => {
+            for (label, state) in status::status(&dir)? {
+                println!("{state:<48} {label}");
+            }
+            Ok(true)
+        }
+        Command::Sweep {
+            out, task: Some(n), ..
+        } => sweep_task(&sweep::Manifest::read(&out)?.runs, n, &out, false),
+        Command::Sweep {
+            out,
+            settle_task: Some(n),
+            ..
+        } => sweep_task(&sweep::Manifest::read(&out)?.settles, n, &out, true),
+        Command::Sweep {
             scenarios,
             out,
             jobs,
             set,
+            emit,
+            ..
         } => {
             let files = sweep::scenario_files(&scenarios)?;
-            let (rows, failed) = sweep::sweep(&files, &out, jobs, &set)?;
+            let manifest = sweep::Manifest::new(&files, &out, &set)?;
+            if let Some(Emit::Slurm) = emit {
+                let written = slurm::emit(&manifest, &out)?;
+                eprintln!(
+                    "sweep: wrote {} in {} ({} runs, {} settlings); submit with {}/submit.sh",
+                    written.join(", "),
+                    out.display(),
+                    manifest.runs.len(),
+                    manifest.settles.len(),
+                    out.display()
+                );
+                return Ok(true);
+            }
+            let (rows, failed) = sweep::sweep(&manifest, &out, jobs)?;
             print!("{}", table::csv(&rows));
             eprintln!(
                 "sweep: {} of {} cases finished; wrote {}",

@@ -4,5 +4,7 @@
 
 pub mod fit;
 pub mod report;
+pub mod slurm;
+pub mod status;
 pub mod sweep;
 pub mod table;
