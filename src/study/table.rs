@@ -39,6 +39,11 @@ pub const COLUMNS: &[(&str, &str)] = &[
     ("damping_pp", "energy.damping_pp"),
     ("friction_pp", "energy.friction_pp"),
     ("closure_error", "energy.closure_error"),
+    ("runout_m", "runout_m"),
+    ("aspect_ratio", "aspect_ratio"),
+    ("runout_normalized", "runout_normalized"),
+    ("final_height_m", "final_height_m"),
+    ("angle_of_repose_deg", "angle_of_repose_deg"),
     ("wall_time_s", "wall_time_s"),
 ];
 
