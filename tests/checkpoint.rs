@@ -3,6 +3,9 @@
 //! stopped; a damaged checkpoint gives way to the older one; a checkpoint of another
 //! scenario is refused.
 
+mod common;
+
+use common::summary_without_wall_clock;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
 use std::sync::OnceLock;
@@ -62,19 +65,14 @@ fn stop_when(child: &mut Child, file: &Path, stop: impl FnOnce(&mut Child)) {
     stop(child);
 }
 
-/// The summary without its wall-clock fields.
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
-    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let o = v.as_object_mut().unwrap();
-    o.remove("wall_time_s");
-    o.remove("particle_steps_per_second");
-    v
-}
-
 /// `dir`'s outputs equal `reference`'s to the bit (the wall-clock fields aside).
 fn assert_same_outputs(dir: &Path, reference: &Path) {
-    assert_eq!(summary(dir), summary(reference), "{}", dir.display());
+    assert_eq!(
+        summary_without_wall_clock(dir),
+        summary_without_wall_clock(reference),
+        "{}",
+        dir.display()
+    );
     for f in ["bodies.csv", "energy.csv"] {
         assert!(
             std::fs::read(dir.join(f)).unwrap() == std::fs::read(reference.join(f)).unwrap(),
@@ -179,7 +177,7 @@ fn sigterm_stops_with_a_checkpoint_and_the_outputs_so_far() {
     });
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(128 + 15), "exit code 128 + SIGTERM");
-    let stopped = summary(&part);
+    let stopped = summary_without_wall_clock(&part);
     let reason = stopped["stop_reason"].as_str().unwrap();
     assert!(reason.starts_with("interrupted by signal 15"), "{reason}");
     assert!(stopped["steps"].as_u64().unwrap() < 100_000);

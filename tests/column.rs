@@ -154,19 +154,15 @@ fn quick_columns_come_to_rest_and_spheres_spread_flatter_than_clumps() {
         assert_eq!(m.stop_reason, "at_rest", "{name} comes to rest");
         let sim = &outcome.simulation;
         let col = s.column.as_ref().unwrap();
-        // Every body is still in the channel, between the back and end walls, above the bed.
-        let back = sim
+        // Every body is still in the channel: the bodies span no more than the column and the
+        // bed beyond the gate (a body through the back or the end wall would stretch it).
+        let (back, front) = sim
             .bodies
             .position
             .iter()
-            .map(|p| p.x)
-            .fold(f64::INFINITY, f64::min);
-        let front = sim
-            .bodies
-            .position
-            .iter()
-            .map(|p| p.x)
-            .fold(f64::NEG_INFINITY, f64::max);
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.x), hi.max(p.x))
+            });
         assert!(
             front - back < col.length + col.runout_length(),
             "{name}: all in the channel"

@@ -322,16 +322,10 @@ fn a_release_stopped_and_resumed_measures_the_same() {
         resumed.summary.flume.as_ref().unwrap().front.is_some(),
         "the front arrives after it"
     );
-    let summary = |dir: &Path| {
-        let mut v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
-                .unwrap();
-        let o = v.as_object_mut().unwrap();
-        o.remove("wall_time_s");
-        o.remove("particle_steps_per_second");
-        v
-    };
-    assert_eq!(summary(&part), summary(&full));
+    assert_eq!(
+        common::summary_without_wall_clock(&part),
+        common::summary_without_wall_clock(&full)
+    );
     for f in ["bodies.csv", "energy.csv", "front.csv", "dam_force.csv"] {
         assert!(
             std::fs::read(part.join(f)).unwrap() == std::fs::read(full.join(f)).unwrap(),

@@ -133,3 +133,14 @@ pub fn png_size(path: &std::path::Path) -> (u32, u32) {
     let be = |k: usize| u32::from_be_bytes(bytes[k..k + 4].try_into().unwrap());
     (be(16), be(20))
 }
+
+/// The `summary.json` of the run in `dir` without its wall-clock fields (`wall_time_s`,
+/// `particle_steps_per_second`): what two runs of one scenario must agree on to the bit.
+pub fn summary_without_wall_clock(dir: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let o = v.as_object_mut().unwrap();
+    o.remove("wall_time_s");
+    o.remove("particle_steps_per_second");
+    v
+}
