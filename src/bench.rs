@@ -38,9 +38,10 @@ pub struct BenchResult {
     pub stage_times: StageTimes,
 }
 
-/// Settles `scenario` until its last wall removal (untimed), then times `steps` steps.
-pub fn run(scenario: &Scenario, steps: u64) -> Result<BenchResult, Error> {
-    let (mut sim, _) = prepare(scenario)?;
+/// Settles `scenario` (read from `source`) until its last wall removal (untimed), then
+/// times `steps` steps.
+pub fn run(scenario: &Scenario, source: &str, steps: u64) -> Result<BenchResult, Error> {
+    let (mut sim, _) = prepare(scenario, source)?;
     let settle = scenario
         .walls
         .iter()

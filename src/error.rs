@@ -9,9 +9,6 @@ pub enum Error {
     /// The scenario is invalid (exit code 2).
     #[error("{0}")]
     Scenario(#[from] ScenarioError),
-    /// The time step is too large for the stiffest contact (exit code 2).
-    #[error("{0}")]
-    TimeStep(String),
     /// A file could not be written or read.
     #[error("{path}: {source}")]
     Io {
@@ -30,6 +27,9 @@ pub enum Error {
         /// What went wrong.
         what: String,
     },
+    /// The mass balance does not close: a body was lost or counted twice (exit code 1).
+    #[error("mass balance: {0}")]
+    MassBalance(String),
     /// The tank did not settle (exit code 1).
     #[error("{0}")]
     Settle(String),
@@ -48,8 +48,7 @@ pub enum Error {
     /// A signal stopped the run, after a checkpoint when it writes them (exit code 128 + the
     /// signal's number).
     #[error("interrupted by signal {signal} at step {step}{}", match checkpoint {
-        Some(p) => format!("; checkpoint {}: continue with slitflow run --resume {}",
-            p.display(), p.parent().map_or_else(|| ".".into(), |d| d.display().to_string())),
+        Some(p) => format!("; checkpoint {}: the same command again continues from it", p.display()),
         None => String::new(),
     })]
     Interrupted {
@@ -66,9 +65,10 @@ impl Error {
     /// The process exit code for this error: 2 for bad input, 1 for a failed run.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Scenario(_) | Error::TimeStep(_) | Error::Usage(_) => 2,
+            Error::Scenario(_) | Error::Usage(_) => 2,
             Error::Io { .. }
             | Error::Unstable { .. }
+            | Error::MassBalance(_)
             | Error::Settle(_)
             | Error::Record(_)
             | Error::Plot(_)

@@ -1,8 +1,7 @@
 //! The time-step check: the shortest contact duration of the run against dt.
 
 use crate::contact::law::{PairParams, Partner, Side};
-use crate::error::Error;
-use crate::scenario::SimulationSpec;
+use crate::scenario::{ScenarioError, SimulationSpec};
 use crate::simulation::Simulation;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -98,14 +97,23 @@ pub fn shortest_contact(sim: &Simulation) -> Option<ContactTime> {
     best
 }
 
-/// Refuses a time step above `max_dt_over_tc` t_c unless the scenario allows it.
-pub fn check(spec: &SimulationSpec, contact: &ContactTime) -> Result<(), Error> {
+/// Refuses a time step above `max_dt_over_tc` t_c unless the scenario (read from `source`)
+/// allows it.
+pub fn check(
+    spec: &SimulationSpec,
+    contact: &ContactTime,
+    source: &str,
+) -> Result<(), ScenarioError> {
     if contact.dt_over_tc <= spec.max_dt_over_tc || spec.allow_large_dt {
         return Ok(());
     }
-    Err(Error::TimeStep(format!(
-        "simulation.dt = {:e} s is {:.3} of the shortest contact duration t_c = {:.3e} s ({}), \
-         above simulation.max_dt_over_tc = {}; lower dt, or set simulation.allow_large_dt = true",
-        spec.dt, contact.dt_over_tc, contact.t_c, contact.pair, spec.max_dt_over_tc
-    )))
+    Err(ScenarioError::new(
+        source,
+        "simulation.dt",
+        format!(
+            "{:e} s is {:.3} of the shortest contact duration t_c = {:.3e} s ({}), above \
+             simulation.max_dt_over_tc = {}; lower dt, or set simulation.allow_large_dt = true",
+            spec.dt, contact.dt_over_tc, contact.t_c, contact.pair, spec.max_dt_over_tc
+        ),
+    ))
 }

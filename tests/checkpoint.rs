@@ -1,7 +1,8 @@
 //! Runs that survive (`slitflow run` with checkpoints): killed with SIGKILL and resumed, or
 //! stopped with SIGTERM and started again, a run ends with the same bits as one that never
-//! stopped; a damaged checkpoint gives way to the older one; a checkpoint of another
-//! scenario is refused.
+//! stopped, and its recording loses no frame; a damaged checkpoint gives way to the older
+//! one; a checkpoint of another scenario is refused; a settling killed in its clump phase
+//! and started again writes the same tank.
 
 mod common;
 
@@ -100,7 +101,7 @@ fn reference() -> &'static Path {
 fn a_run_killed_and_resumed_ends_with_the_same_bits() {
     let full = reference();
     let part = folder("killed");
-    let mut child = run_into(&part, &["--no-record"]).spawn().unwrap();
+    let mut child = run_into(&part, &[]).spawn().unwrap();
     // Killed (SIGKILL) once the second slot has been written: both slots hold a checkpoint.
     stop_when(&mut child, &part.join("checkpoint-b.bin"), |c| {
         c.kill().unwrap()
@@ -143,22 +144,43 @@ fn a_run_killed_and_resumed_ends_with_the_same_bits() {
     for dir in [&part, &damaged] {
         let mut resume = Command::new(env!("CARGO_BIN_EXE_slitflow"));
         resume
-            .args([
-                "run",
-                "--quiet",
-                "--no-record",
-                "--threads",
-                "2",
-                "--resume",
-            ])
+            .args(["run", "--quiet", "--threads", "2", "--resume"])
             .arg(dir);
         let out = finished(resume.output().unwrap());
         let log = String::from_utf8_lossy(&out.stderr);
         assert!(log.contains("resumed at step"), "{log}");
         if dir == &damaged {
             assert!(log.contains("skipping a damaged checkpoint"), "{log}");
+        } else {
+            assert_no_frame_lost(dir, &log);
         }
         assert_same_outputs(dir, full);
+    }
+}
+
+/// The recording cut short by the kill still reads, up to its last whole message, and with
+/// the resumed run's `recording-<step>.rrd` it holds a frame at every 0.01 s (1000 steps)
+/// from the start to the end: the recording is flushed before each checkpoint.
+fn assert_no_frame_lost(dir: &Path, log: &str) {
+    let resumed: i64 = log
+        .split("resumed at step ")
+        .nth(1)
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no step in {log}"));
+    let killed = common::recording::read(&dir.join("recording.rrd")).frames();
+    let after = common::recording::read(&dir.join(format!("recording-{resumed}.rrd"))).frames();
+    let before: std::collections::BTreeSet<i64> = killed.iter().map(|f| f.0).collect();
+    for step in (0..resumed).step_by(1000) {
+        assert!(
+            before.contains(&step),
+            "the killed recording lacks step {step}, before its checkpoint at {resumed}"
+        );
+    }
+    assert!(after.first().is_some_and(|f| f.0 >= resumed));
+    let steps: std::collections::BTreeSet<i64> = killed.iter().chain(&after).map(|f| f.0).collect();
+    for step in (0..=100_000).step_by(1000) {
+        assert!(steps.contains(&step), "no frame at step {step}");
     }
 }
 
@@ -189,6 +211,115 @@ fn sigterm_stops_with_a_checkpoint_and_the_outputs_so_far() {
     let log = String::from_utf8_lossy(&again.stderr);
     assert!(log.contains("resuming"), "{log}");
     assert_same_outputs(&part, full);
+    // Regression: the half-width paper case resumed at step 531,555 of 734,000 reported
+    // 7.1e6 particle-steps/s, every step over the last process's time; the rate counts the
+    // steps of its own process.
+    let resumed: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(part.join("summary.json")).unwrap()).unwrap();
+    let f = |k: &str| resumed[k].as_f64().unwrap();
+    let taken = f("particle_steps_per_second") * f("wall_time_s") / f("bodies");
+    let expected = f("steps") - stopped["steps"].as_f64().unwrap();
+    assert!(
+        (taken - expected).abs() < 1e-6 * expected,
+        "the rate counts {taken} steps, the process took {expected}"
+    );
     assert!(!part.join("checkpoint-a.bin").exists());
     assert!(!part.join("checkpoint-b.bin").exists());
+}
+
+/// `slitflow settle` of the quick column as a mixture of spheres and alpha = 1.5 clumps
+/// (two phases: spheres, then clumps in their place) of 400 bodies, settled to E_k / E_p
+/// under 1e-4 (about 0.9 s, 10 s of wall time), with a checkpoint every 0.05 s, into `tank`.
+fn settle_into(tank: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_slitflow"));
+    c.args([
+        "settle",
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenarios/quick/column-a1.toml"
+        ),
+        "--quiet",
+        "--threads",
+        "1",
+        "--set",
+        "assembly.alphas=[1.0, 1.5]",
+        "--set",
+        "assembly.count=400",
+        "--set",
+        "column.height=0.075",
+        "--set",
+        "assembly.settle.threshold=1e-4",
+        "--set",
+        "output.checkpoint_interval=0.05",
+        "--out",
+    ])
+    .arg(tank);
+    c
+}
+
+#[test]
+fn a_settling_killed_in_its_clump_phase_and_resumed_settles_the_same_tank() {
+    let dir = folder("settle");
+    std::fs::create_dir_all(&dir).unwrap();
+    let whole = dir.join("whole.json");
+    finished(settle_into(&whole).output().unwrap());
+
+    // Killed once a checkpoint of the second phase (clumps) has been written: the phase is
+    // announced on stderr, and a checkpoint written after that is of that phase.
+    let cut = dir.join("cut.json");
+    let slots = dir.join("cut.checkpoints");
+    let mut child = settle_into(&cut)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let announced = std::thread::spawn(move || {
+        use std::io::BufRead;
+        std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+            .any(|l| l.contains("with its clumps in place of the spheres"))
+    });
+    while !announced.is_finished() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "ended before its clump phase"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(announced.join().unwrap(), "no clump phase announced");
+    let modified = |slot: &str| {
+        std::fs::metadata(slots.join(slot))
+            .and_then(|m| m.modified())
+            .ok()
+    };
+    let before = (modified("checkpoint-a.bin"), modified("checkpoint-b.bin"));
+    let start = Instant::now();
+    while (modified("checkpoint-a.bin"), modified("checkpoint-b.bin")) == before {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "ended before a clump checkpoint"
+        );
+        assert!(start.elapsed() < Duration::from_secs(120));
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!cut.exists(), "killed before the tank was written");
+
+    let again = finished(settle_into(&cut).output().unwrap());
+    let log = String::from_utf8_lossy(&again.stderr);
+    assert!(log.contains("resumed at step"), "{log}");
+    assert!(
+        !log.contains("as spheres first"),
+        "the sphere phase ran again: {log}"
+    );
+    assert!(
+        std::fs::read(&cut).unwrap() == std::fs::read(&whole).unwrap(),
+        "the resumed settling wrote another tank"
+    );
+    assert!(
+        !slots.exists(),
+        "a finished settling leaves its checkpoints"
+    );
 }

@@ -272,15 +272,24 @@ fn run_unstable(dir: &Path, scenario: &str) -> (String, serde_json::Value) {
     (err, serde_json::from_str(&summary).unwrap())
 }
 
+/// Two spheres that start 0.1 mm apart and close at 10 m/s press about 0.1 of their radius
+/// into each other, past a `guards.max_overlap` of 0.05 some steps after they touch. (Bodies
+/// that start overlapped are refused as bad input, see `tests/broken/`.)
 #[test]
 fn an_overlap_too_deep_stops_the_run_and_keeps_its_outputs() {
     let dir = temp("overlap");
-    let (err, summary) = run_unstable(&dir, &two_spheres(&dir, 0.008, 0.0));
-    assert!(
-        err.contains("step 0") && err.contains("body 0") && err.contains("body 1"),
-        "{err}"
-    );
+    let path = two_spheres(&dir, 0.0201, -10.0);
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, text + "[guards]\nmax_overlap = 0.05\n").unwrap();
+    let (err, summary) = run_unstable(&dir, &path);
+    assert!(err.contains("body 0") && err.contains("body 1"), "{err}");
     assert!(err.contains("guards.max_overlap"), "{err}");
+    let step: u64 = summary["steps"].as_u64().unwrap();
+    assert!(
+        (2..100).contains(&step),
+        "stopped at step {step}, not while the spheres pressed together: {err}"
+    );
+    assert!(err.contains(&format!("step {step}")), "{err}");
     assert!(summary["stop_reason"].as_str().unwrap().contains("overlap"));
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -288,7 +297,10 @@ fn an_overlap_too_deep_stops_the_run_and_keeps_its_outputs() {
 #[test]
 fn a_body_too_fast_stops_the_run() {
     let dir = temp("speed");
-    let (err, summary) = run_unstable(&dir, &two_spheres(&dir, 0.5, 250.0));
+    let path = two_spheres(&dir, 0.5, 250.0);
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, text + "[guards]\nmax_speed = 100.0\n").unwrap();
+    let (err, summary) = run_unstable(&dir, &path);
     assert!(
         err.contains("step 1") && err.contains("body 1") && err.contains("max_speed"),
         "{err}"

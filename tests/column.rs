@@ -1,7 +1,8 @@
 //! The column collapse (REFERENCE.md section 5): the deposit's measurements on synthetic
 //! profiles, and the quick columns of spheres and of alpha = 2 clumps end to end.
 
-use slitflow::measure::deposit::{theil_sen, Grains, Profile};
+use slitflow::measure::deposit::{theil_sen, ColumnResults, Grains, Profile};
+use slitflow::parallel::with_threads;
 use slitflow::run::{run, RunOptions};
 use slitflow::scenario::{self, Scenario};
 
@@ -120,84 +121,97 @@ fn quick(name: &str) -> Scenario {
     scenario::load_file(std::path::Path::new(&path)).unwrap()
 }
 
+/// Runs the quick column `name` into a folder of `dir` and checks it: at rest, every body
+/// in the channel, few stragglers, a deposit at the packing of a random pile, collapsed.
+fn quick_column(name: &str, dir: &std::path::Path) -> ColumnResults {
+    let s = quick(name);
+    let out = dir.join(name);
+    let outcome = run(
+        &s,
+        name,
+        &RunOptions {
+            out_dir: Some(out.clone()),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let m = &outcome.summary;
+    let c = m.column.clone().unwrap();
+    eprintln!(
+        "{name}: {} at {:.2} s, E_k/E_0 {:.1e}, L_f {:.3} m, [L] {:.2}, H_f {:.3} m, \
+         phi {:?} deg, stragglers {:.4}, closure {:.2e}",
+        m.stop_reason,
+        m.sim_time_s,
+        m.energy.kinetic,
+        m.runout_m,
+        c.runout_normalized,
+        c.final_height_m,
+        c.angle_of_repose_deg,
+        c.stragglers_mass_fraction,
+        m.energy.max_abs_closure_error
+    );
+    assert_eq!(m.stop_reason, "at_rest", "{name} comes to rest");
+    let sim = &outcome.simulation;
+    let col = s.column.as_ref().unwrap();
+    // Every body is still in the channel: the bodies span no more than the column and the
+    // bed beyond the gate (a body through the back or the end wall would stretch it).
+    let (back, front) = sim
+        .bodies
+        .position
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.x), hi.max(p.x))
+        });
+    assert!(
+        front - back < col.length + col.runout_length(),
+        "{name}: all in the channel"
+    );
+    assert!(c.stragglers_mass_fraction < 0.05, "{name}: {c:?}");
+    // The profile's area times the width holds the grains' volume at a packing fraction
+    // of a random pile.
+    let text = std::fs::read_to_string(out.join("profile.csv")).unwrap();
+    let bulk: f64 = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse::<f64>().unwrap())
+        .sum::<f64>()
+        * c.deposit_bin_m
+        * col.width;
+    // The spheres of a clump of alpha 2 touch, so the solid volume is the spheres'.
+    let solid: f64 = sim
+        .spheres
+        .radius
+        .iter()
+        .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+        .sum();
+    let packing = solid * (1.0 - c.stragglers_mass_fraction) / bulk;
+    eprintln!("{name}: packing of the deposit {packing:.3}");
+    assert!(
+        packing > 0.45 && packing < 0.7,
+        "{name}: solid {solid:.5} m^3 in a deposit of {bulk:.5} m^3: packing {packing:.3}"
+    );
+    assert!(
+        c.final_height_m < col.height,
+        "{name}: the column has collapsed"
+    );
+    c
+}
+
 #[test]
 fn quick_columns_come_to_rest_and_spheres_spread_flatter_than_clumps() {
     let dir = std::env::temp_dir().join(format!("slitflow-column-{}", std::process::id()));
-    let mut results = Vec::new();
-    for name in ["column-a1", "column-a3"] {
-        let s = quick(name);
-        let out = dir.join(name);
-        let outcome = run(
-            &s,
-            name,
-            &RunOptions {
-                out_dir: Some(out.clone()),
-                ..RunOptions::default()
-            },
-        )
-        .unwrap();
-        let m = &outcome.summary;
-        let c = m.column.clone().unwrap();
-        eprintln!(
-            "{name}: {} at {:.2} s, E_k/E_0 {:.1e}, L_f {:.3} m, [L] {:.2}, H_f {:.3} m, \
-             phi {:?} deg, stragglers {:.4}, closure {:.2e}",
-            m.stop_reason,
-            m.sim_time_s,
-            m.energy.kinetic,
-            m.runout_m,
-            c.runout_normalized,
-            c.final_height_m,
-            c.angle_of_repose_deg,
-            c.stragglers_mass_fraction,
-            m.energy.max_abs_closure_error
-        );
-        assert_eq!(m.stop_reason, "at_rest", "{name} comes to rest");
-        let sim = &outcome.simulation;
-        let col = s.column.as_ref().unwrap();
-        // Every body is still in the channel: the bodies span no more than the column and the
-        // bed beyond the gate (a body through the back or the end wall would stretch it).
-        let (back, front) = sim
-            .bodies
-            .position
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p.x), hi.max(p.x))
-            });
-        assert!(
-            front - back < col.length + col.runout_length(),
-            "{name}: all in the channel"
-        );
-        assert!(c.stragglers_mass_fraction < 0.05, "{name}: {c:?}");
-        // The profile's area times the width holds the grains' volume at a packing fraction
-        // of a random pile.
-        let text = std::fs::read_to_string(out.join("profile.csv")).unwrap();
-        let bulk: f64 = text
-            .lines()
-            .filter(|l| !l.starts_with('#'))
-            .skip(1)
-            .map(|l| l.split(',').nth(1).unwrap().parse::<f64>().unwrap())
-            .sum::<f64>()
-            * c.deposit_bin_m
-            * col.width;
-        // The spheres of a clump of alpha 2 touch, so the solid volume is the spheres'.
-        let solid: f64 = sim
-            .spheres
-            .radius
-            .iter()
-            .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
-            .sum();
-        let packing = solid * (1.0 - c.stragglers_mass_fraction) / bulk;
-        eprintln!("{name}: packing of the deposit {packing:.3}");
-        assert!(
-            packing > 0.45 && packing < 0.7,
-            "{name}: solid {solid:.5} m^3 in a deposit of {bulk:.5} m^3: packing {packing:.3}"
-        );
-        assert!(
-            c.final_height_m < col.height,
-            "{name}: the column has collapsed"
-        );
-        results.push(c);
-    }
+    // Both at once, one thread each (the results do not depend on the thread count).
+    let results: Vec<ColumnResults> = std::thread::scope(|scope| {
+        let runs: Vec<_> = ["column-a1", "column-a3"]
+            .map(|name| {
+                let dir = &dir;
+                scope.spawn(move || with_threads(1, || quick_column(name, dir)).unwrap())
+            })
+            .into_iter()
+            .collect();
+        runs.into_iter().map(|r| r.join().unwrap()).collect()
+    });
     let (spheres, clumps) = (&results[0], &results[1]);
     assert!(
         spheres.angle_of_repose_deg.unwrap() < clumps.angle_of_repose_deg.unwrap(),

@@ -1,6 +1,8 @@
 //! Bad scenario input gives a clear error naming the file, the field path and the reason
 //! (engine issue: one test per kind of bad input).
 
+mod common;
+
 use slitflow::scenario::{parse_str, ScenarioError, COLUMN_COLLAPSE};
 
 /// The default scenario with `from` replaced by `to`, parsed; it must fail.
@@ -182,18 +184,7 @@ fn unknown_bed_material_is_refused() {
 /// and was refused by `sweep`; every shipped scenario must load.
 #[test]
 fn every_shipped_scenario_is_valid() {
-    let mut files = Vec::new();
-    let mut dirs = vec![std::path::PathBuf::from("scenarios")];
-    while let Some(d) = dirs.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                dirs.push(p);
-            } else if p.extension().is_some_and(|x| x == "toml") {
-                files.push(p);
-            }
-        }
-    }
+    let files = common::toml_files(std::path::Path::new("scenarios"));
     assert!(files.len() >= 26, "{files:?}");
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap();

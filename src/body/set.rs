@@ -28,6 +28,9 @@ pub struct BodySet {
     pub force: Vec<Vec3>,
     /// Torque about the centre of mass accumulated this step, N m.
     pub torque: Vec<Vec3>,
+    /// True for a body frozen where it left the domain (issue 7): it no longer moves and
+    /// carries no kinetic energy.
+    pub frozen: Vec<bool>,
 }
 
 impl BodySet {
@@ -44,6 +47,7 @@ impl BodySet {
             symmetry_axis: Vec::with_capacity(n),
             force: Vec::with_capacity(n),
             torque: Vec::with_capacity(n),
+            frozen: Vec::with_capacity(n),
         }
     }
 
@@ -87,6 +91,7 @@ impl BodySet {
         self.symmetry_axis.push(odd);
         self.force.push(Vec3::zeros());
         self.torque.push(Vec3::zeros());
+        self.frozen.push(false);
     }
 
     /// Kinetic energy, J (paper Eq. 9, with the full inertia tensor: 0.5 m v^2 +
@@ -94,15 +99,26 @@ impl BodySet {
     /// lie half a step behind its positions (it is leapfrog), so the velocity used is
     /// v + (F / m + g) dt / 2 and the angular momentum L + M dt / 2, with the force F and
     /// torque M of this step and `gravity` g in m/s^2.
+    /// A frozen body counts for nothing.
     pub fn kinetic_energy(&self, gravity: &Vec3, dt: f64) -> f64 {
-        let half = 0.5 * dt;
         parallel::sum(self.len(), |i| {
-            let v = self.velocity[i] + (self.force[i] / self.mass[i] + gravity) * half;
-            let l = self.angular_momentum[i] + self.torque[i] * half;
-            let body = self.orientation[i].inverse() * l;
-            0.5 * self.mass[i] * v.norm_squared()
-                + 0.5 * body.component_div(&self.inertia[i]).dot(&body)
+            if self.frozen[i] {
+                0.0
+            } else {
+                self.kinetic_energy_of(i, gravity, dt)
+            }
         })
+    }
+
+    /// Kinetic energy of body `i`, J, as in [`BodySet::kinetic_energy`].
+    #[inline]
+    pub fn kinetic_energy_of(&self, i: usize, gravity: &Vec3, dt: f64) -> f64 {
+        let half = 0.5 * dt;
+        let v = self.velocity[i] + (self.force[i] / self.mass[i] + gravity) * half;
+        let l = self.angular_momentum[i] + self.torque[i] * half;
+        let body = self.orientation[i].inverse() * l;
+        0.5 * self.mass[i] * v.norm_squared()
+            + 0.5 * body.component_div(&self.inertia[i]).dot(&body)
     }
 
     /// Potential energy, J (paper Eq. 8): sum of m g h with h the height of the centre of mass
@@ -121,5 +137,16 @@ impl BodySet {
     /// Total mass, kg.
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
+    }
+
+    /// Freezes body `i` where it is, returning the kinetic energy it had (J, as in
+    /// [`BodySet::kinetic_energy`], with this step's force and torque).
+    pub fn freeze(&mut self, i: usize, gravity: &Vec3, dt: f64) -> f64 {
+        let kinetic = self.kinetic_energy_of(i, gravity, dt);
+        self.frozen[i] = true;
+        self.velocity[i] = Vec3::zeros();
+        self.angular_momentum[i] = Vec3::zeros();
+        self.angular_velocity[i] = Vec3::zeros();
+        kinetic
     }
 }

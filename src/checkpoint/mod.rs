@@ -8,7 +8,9 @@
 //! rest detector and the flume's measurements (front, arrival, trapping, portions, their
 //! rows). It is written at the boundary between two steps, every
 //! `output.checkpoint_interval` simulated seconds and every `output.checkpoint_minutes` of
-//! wall-clock time, into the two slots of [`file`] in turn.
+//! wall-clock time, into the two slots of [`file`] in turn. Settling a tank writes them too,
+//! phase by phase; each records its [`Stage`], and the newest is the one furthest into the
+//! run.
 
 pub mod file;
 
@@ -71,10 +73,27 @@ impl Origin {
     }
 }
 
+/// The part of a run a checkpoint was written in.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Stage {
+    /// Settling the tank with the gate closed: `phase` 0 (spheres) or 1 (clumps in their
+    /// place), after `time_before` s of earlier phases.
+    Settling {
+        /// The settling phase.
+        phase: usize,
+        /// Simulated time of the phases before it, s.
+        time_before: f64,
+    },
+    /// The run itself (a release, or a plain run for its duration).
+    Run,
+}
+
 /// A run between two steps.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Checkpoint {
-    /// What the run was built from.
+    /// The part of the run it was written in.
+    pub stage: Stage,
+    /// What the run (or the settling phase) was built from.
     pub origin: Origin,
     /// The simulation.
     pub state: SimState,
@@ -98,7 +117,7 @@ impl Checkpoint {
                 postcard::from_bytes::<Checkpoint>(p).map_err(|e| format!("undecodable: {e}"))
             });
             match read {
-                Ok(c) if best.as_ref().is_none_or(|b| c.state.step > b.0.state.step) => {
+                Ok(c) if best.as_ref().is_none_or(|b| c.is_after(&b.0)) => {
                     best = Some((c, path));
                 }
                 Ok(_) => {}
@@ -118,6 +137,16 @@ impl Checkpoint {
         }
     }
 
+    /// True when it was written later in the run than `other`: in a later stage, or at a
+    /// later step of the same one.
+    pub fn is_after(&self, other: &Checkpoint) -> bool {
+        let stage = |c: &Checkpoint| match c.stage {
+            Stage::Settling { phase, .. } => phase,
+            Stage::Run => usize::MAX,
+        };
+        (stage(self), self.state.step) > (stage(other), other.state.step)
+    }
+
     /// Removes the checkpoints of `dir` (a run that ended needs them no more).
     pub fn remove_all(dir: &Path) -> Result<(), Error> {
         for p in file::existing(dir) {
@@ -130,6 +159,7 @@ impl Checkpoint {
 /// Writes a run's checkpoints when they are due.
 pub struct Writer {
     dir: PathBuf,
+    stage: Stage,
     origin: Origin,
     every_steps: Option<u64>,
     every_wall: Option<Duration>,
@@ -138,12 +168,12 @@ pub struct Writer {
 }
 
 impl Writer {
-    /// Checkpoints of the run built as `origin` into `dir`, every `every_steps` steps and
-    /// every `every_wall` of wall-clock time (either may be absent). The first goes into the
-    /// slot that does not hold the newest checkpoint there.
+    /// Checkpoints of `stage` of the run built as `origin` into `dir`, every `every_steps`
+    /// steps and every `every_wall` of wall-clock time (either may be absent). The first goes
+    /// into the slot that does not hold the newest checkpoint there.
     pub fn new(
         dir: &Path,
-        origin: Origin,
+        (stage, origin): (Stage, Origin),
         every_steps: Option<u64>,
         every_wall: Option<Duration>,
     ) -> Self {
@@ -154,6 +184,7 @@ impl Writer {
         };
         Self {
             dir: dir.to_path_buf(),
+            stage,
             origin,
             every_steps,
             every_wall,
@@ -180,6 +211,7 @@ impl Writer {
         monitor: Option<&FlumeMonitor>,
     ) -> Result<PathBuf, Error> {
         let checkpoint = Checkpoint {
+            stage: self.stage,
             origin: self.origin.clone(),
             state: sim.state(),
             series: series.to_vec(),

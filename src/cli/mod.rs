@@ -3,6 +3,7 @@
 mod resume;
 
 use crate::bench;
+use crate::checkpoint::Checkpoint;
 use crate::compare::{self, ToleranceKind, Tolerances};
 use crate::error::Error;
 use crate::parallel;
@@ -66,6 +67,10 @@ pub enum Command {
         /// File to write instead of `assembly.settled`.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Start over when the file's checkpoint folder (`<file>.checkpoints`) holds a
+        /// checkpoint, instead of continuing it.
+        #[arg(long)]
+        restart: bool,
         /// No progress (else a bar on a terminal, a line a minute in a log).
         #[arg(long)]
         quiet: bool,
@@ -362,7 +367,8 @@ fn execute(command: Command) -> Result<bool, Error> {
             let m = &outcome.summary;
             let e = &m.energy;
             println!(
-                "ran {} steps ({:.4} s simulated) of {} bodies in {:.1} s: {:.3e} particle-steps/s",
+                "ran to step {} ({:.4} s simulated) with {} bodies; {:.1} s in this process: \
+                 {:.3e} particle-steps/s",
                 m.steps, m.sim_time_s, m.bodies, m.wall_time_s, m.particle_steps_per_second
             );
             println!(
@@ -380,6 +386,14 @@ fn execute(command: Command) -> Result<bool, Error> {
                 e.closure_error,
                 e.max_abs_closure_error
             );
+            let b = &m.mass_balance;
+            if b.escaped_bodies > 0 {
+                println!(
+                    "mass balance: {:.4} kg at the start, {:.4} kg in the domain, {:.4} kg in {} \
+                     bodies escaped (kinetic energy carried out {:.4} of E_0)",
+                    b.total_kg, b.in_domain_kg, b.escaped_kg, b.escaped_bodies, e.escaped
+                );
+            }
             if let Some(f) = &m.flume {
                 print_flume(&m.stop_reason, f);
             }
@@ -420,33 +434,42 @@ fn execute(command: Command) -> Result<bool, Error> {
         Command::Settle {
             scenario,
             out,
+            restart,
             quiet,
             threads: _,
             overrides,
         } => {
             let (s, source) = load(Some(&scenario), "", "", &overrides)?;
-            let options = RunOptions {
-                out_dir: None,
-                record: false,
-                progress: progress(quiet),
-                overrides: overrides.set,
-                base_dir: base_dir(Some(&scenario)),
-                ..RunOptions::default()
-            };
+            let base = base_dir(Some(&scenario));
             let target = out
                 .or_else(|| {
                     s.assembly
                         .as_ref()
                         .and_then(|a| a.settled.as_ref())
-                        .map(|p| options.base_dir.join(p))
+                        .map(|p| base.join(p))
                 })
                 .ok_or_else(|| {
                     Error::Usage(format!(
                         "{source}: give --out FILE or assembly.settled for the settled tank"
                     ))
                 })?;
+            let checkpoints = target.with_extension("checkpoints");
+            let options = RunOptions {
+                out_dir: Some(checkpoints.clone()),
+                record: false,
+                progress: progress(quiet),
+                overrides: overrides.set,
+                base_dir: base,
+                resume: resume::checkpoint_for(&s, &checkpoints, restart)?,
+                stop: Some(resume::stop_on_signals()?),
+            };
             let tank = run::settle(&s, &source, &options)?;
             tank.write(&target)?;
+            if checkpoints.exists() {
+                Checkpoint::remove_all(&checkpoints)?;
+                // The folder goes too, unless something else was put in it.
+                std::fs::remove_dir(&checkpoints).ok();
+            }
             println!(
                 "settled {} bodies in {:.3} s simulated; wrote {}",
                 tank.bodies.len(),
@@ -544,8 +567,8 @@ fn execute(command: Command) -> Result<bool, Error> {
             scenario,
             overrides,
         } => {
-            let (s, _) = load(Some(&scenario), "", "", &overrides)?;
-            let (_, contact) = run::prepare(&s)?;
+            let (s, source) = load(Some(&scenario), "", "", &overrides)?;
+            let (_, contact) = run::prepare(&s, &source)?;
             print!(
                 "{}",
                 toml::to_string_pretty(&s).expect("a scenario serialises")
@@ -567,13 +590,13 @@ fn execute(command: Command) -> Result<bool, Error> {
             profile,
             overrides,
         } => {
-            let (s, _) = load(
+            let (s, source) = load(
                 scenario.as_deref(),
                 bench::BENCH_SCENARIO,
                 bench::BENCH_SCENARIO_NAME,
                 &overrides,
             )?;
-            let r = bench::run(&s, steps)?;
+            let r = bench::run(&s, &source, steps)?;
             if json {
                 println!(
                     "{}",

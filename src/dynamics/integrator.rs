@@ -10,8 +10,8 @@ use rayon::prelude::*;
 /// Advances every body by `dt` s under its accumulated force and torque and `gravity`
 /// (m/s^2): v += (F / m + g) dt, x += v dt (paper Eq. 1); L += M dt, then the orientation
 /// turns by the torque-free motion of the full inertia tensor over dt (paper Eq. 2).
-/// Returns the first body whose new state is not finite or whose speed exceeds `max_speed`
-/// (m/s), with its speed (not finite for the former).
+/// Frozen bodies stay where they are. Returns the first body whose new state is not finite
+/// or whose speed exceeds `max_speed` (m/s), with its speed (not finite for the former).
 pub fn integrate(
     bodies: &mut BodySet,
     gravity: &Vec3,
@@ -29,6 +29,7 @@ pub fn integrate(
         symmetry_axis,
         force,
         torque,
+        frozen,
     } = bodies;
     (
         position.par_chunks_mut(CHUNK),
@@ -43,6 +44,9 @@ pub fn integrate(
             let mut first_bad = None;
             for j in 0..x.len() {
                 let i = c * CHUNK + j;
+                if frozen[i] {
+                    continue;
+                }
                 v[j] += (force[i] / mass[i] + gravity) * dt;
                 x[j] += v[j] * dt;
                 l[j] += torque[i] * dt;

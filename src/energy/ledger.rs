@@ -42,7 +42,10 @@ pub struct EnergySample {
     pub friction_pp: f64,
     /// Cumulative friction loss, particle-channel, E_f^c (paper Eq. 12).
     pub friction_pc: f64,
-    /// (E_0 - E_p - E_k - E_s - E_d - E_f) / E_0.
+    /// Kinetic energy carried out of the domain by escaped bodies (frozen where they left;
+    /// their potential energy stays in E_p), issue 7.
+    pub escaped: f64,
+    /// (E_0 - E_p - E_k - E_s - E_d - E_f - E_escaped) / E_0.
     pub closure_error: f64,
     /// Touching contacts.
     pub contacts: usize,
@@ -59,6 +62,7 @@ impl EnergySample {
             damping_pc: self.damping_pc / e0,
             friction_pp: self.friction_pp / e0,
             friction_pc: self.friction_pc / e0,
+            escaped: self.escaped / e0,
             ..*self
         }
     }
@@ -72,6 +76,7 @@ impl EnergySample {
             + self.damping_pc
             + self.friction_pp
             + self.friction_pc
+            + self.escaped
     }
 }
 
@@ -82,6 +87,7 @@ pub struct EnergyLedger {
     /// the bodies start at rest, as in the paper).
     pub e0: Option<f64>,
     losses: StepEnergy,
+    escaped: f64,
 }
 
 impl EnergyLedger {
@@ -92,6 +98,11 @@ impl EnergyLedger {
         l.damping_pc += contacts.damping_pc;
         l.friction_pp += contacts.friction_pp;
         l.friction_pc += contacts.friction_pc;
+    }
+
+    /// Books the kinetic energy `kinetic` (J) of a body frozen as it left the domain.
+    pub fn escape(&mut self, kinetic: f64) {
+        self.escaped += kinetic;
     }
 
     /// The sample of this instant from E_p and E_k (J) and the contacts of this step; the
@@ -115,6 +126,7 @@ impl EnergyLedger {
             damping_pc: l.damping_pc,
             friction_pp: l.friction_pp,
             friction_pc: l.friction_pc,
+            escaped: self.escaped,
             closure_error: 0.0,
             contacts: contacts.contacts,
         };

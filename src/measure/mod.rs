@@ -5,12 +5,14 @@
 
 pub mod deposit;
 pub mod front;
+pub mod mass_balance;
 pub mod portions;
 pub mod rest;
 pub mod runout;
 pub mod trapping;
 
 pub use front::{Gauge, GaugeReading};
+pub use mass_balance::MassBalance;
 pub use rest::RestDetector;
 pub use trapping::{Trapping, TrappingFractions};
 
@@ -194,6 +196,12 @@ impl FlumeMonitor {
         self.time_unit
     }
 
+    /// The mass upstream of the dam, through the slits, over the posts and escaped (kg) of
+    /// bodies weighing `mass` (kg); `None` without a dam.
+    pub fn masses_by_side(&self, mass: &[f64]) -> Option<[f64; 4]> {
+        self.trapping.as_ref().map(|t| t.masses(mass))
+    }
+
     /// The portion (1-5, P1 at the front; 0 before they are cut) of every body.
     pub fn portions(&self) -> Option<&[u8]> {
         self.portions.as_deref()
@@ -209,7 +217,7 @@ impl FlumeMonitor {
             .map(|p| self.flume.locate(p))
             .collect();
         if let Some(t) = &mut self.trapping {
-            t.update(&beds);
+            t.update(&beds, &bodies.frozen);
         }
         let edges: Vec<f64> = beds
             .iter()

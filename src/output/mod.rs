@@ -5,7 +5,7 @@ mod summary;
 mod timeseries;
 
 pub use provenance::Provenance;
-pub use summary::{EnergyFractions, Summary};
+pub use summary::{EnergyFractions, GuardsApplied, Summary};
 pub use timeseries::TimeSeries;
 
 use crate::error::Error;

@@ -3,7 +3,7 @@
 use super::Provenance;
 use crate::energy::EnergySample;
 use crate::measure::deposit::ColumnResults;
-use crate::measure::FlumeResults;
+use crate::measure::{FlumeResults, MassBalance};
 use serde::Serialize;
 
 /// Energy terms as fractions of E_0 (paper Eq. 8-12).
@@ -23,6 +23,8 @@ pub struct EnergyFractions {
     pub friction_pp: f64,
     /// E_f^c / E_0.
     pub friction_pc: f64,
+    /// Kinetic energy carried out by escaped bodies / E_0.
+    pub escaped: f64,
     /// (E_0 - sum) / E_0.
     pub closure_error: f64,
     /// Largest |closure error| over the sampled instants.
@@ -41,10 +43,23 @@ impl EnergyFractions {
             damping_pc: f.damping_pc,
             friction_pp: f.friction_pp,
             friction_pc: f.friction_pc,
+            escaped: f.escaped,
             closure_error: f.closure_error,
             max_abs_closure_error,
         }
     }
+}
+
+/// The instability guards as applied (issue 7), with the defaults derived from the geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GuardsApplied {
+    /// Largest speed of a body, m/s (`guards.max_speed`, or derived from the domain's
+    /// height).
+    pub max_speed_m_s: f64,
+    /// Lowest corner of the domain, m.
+    pub domain_min_m: [f64; 3],
+    /// Highest corner of the domain, m (`null`: open, against gravity).
+    pub domain_max_m: [f64; 3],
 }
 
 /// The summary of a run.
@@ -64,6 +79,11 @@ pub struct Summary {
     pub spheres: usize,
     /// Total mass of the bodies, kg.
     pub total_mass_kg: f64,
+    /// Where the mass is at the end: in the domain, escaped, and for a flume upstream,
+    /// through and over the dam (issue 7), checked against the mass at the start.
+    pub mass_balance: MassBalance,
+    /// The guards as applied.
+    pub guards: GuardsApplied,
     /// Initial total energy E_0, J.
     pub e0_j: f64,
     /// Final energy terms as fractions of E_0.
@@ -82,9 +102,9 @@ pub struct Summary {
     pub candidate_pairs: usize,
     /// Candidate-list rebuilds.
     pub neighbour_rebuilds: u64,
-    /// Wall-clock time of the time loop, s.
+    /// Wall-clock time of the time loop in this process, s (a resumed run: since the resume).
     pub wall_time_s: f64,
-    /// Bodies times steps per wall-clock second.
+    /// Bodies times the steps of this process per wall-clock second.
     pub particle_steps_per_second: f64,
     /// What a flume run measured (REFERENCE.md section 4).
     #[serde(flatten)]

@@ -15,7 +15,7 @@ pub struct TimeSeries {
 
 /// CSV header of the energy series.
 pub const ENERGY_COLUMNS: &str = "step,time_s,potential_j,kinetic_j,elastic_j,damping_pp_j,\
-damping_pc_j,friction_pp_j,friction_pc_j,closure_error,contacts";
+damping_pc_j,friction_pp_j,friction_pc_j,escaped_j,closure_error,contacts";
 
 impl TimeSeries {
     /// Writes the series to `path` with the provenance as comment lines at its head, and a
@@ -36,7 +36,7 @@ impl TimeSeries {
         for r in &self.rows {
             write!(
                 out,
-                "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{}",
+                "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{}",
                 r.step,
                 r.time,
                 r.potential,
@@ -46,6 +46,7 @@ impl TimeSeries {
                 r.damping_pc,
                 r.friction_pp,
                 r.friction_pc,
+                r.escaped,
                 r.closure_error,
                 r.contacts
             )

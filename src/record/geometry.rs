@@ -2,7 +2,7 @@
 //! Boxes are drawn as boxes; an (infinite) plane as the polygon where it cuts the bounds of
 //! the scene (every finite wall and every sphere at the start, with a margin).
 
-use crate::geometry::{Wall, WallShape};
+use crate::geometry::{Domain, Wall, WallShape};
 use crate::math::{Quat, Vec3};
 use crate::simulation::Simulation;
 use rerun::{Color, RecordingStream, RecordingStreamResult};
@@ -162,23 +162,9 @@ pub fn log_static(
     posts: &[usize],
 ) -> RecordingStreamResult<Vec<usize>> {
     stream.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
-    let (lo, hi) = sim
-        .walls
-        .iter()
-        .filter_map(Wall::bounds)
-        .chain(
-            sim.spheres
-                .position
-                .iter()
-                .zip(&sim.spheres.radius)
-                .map(|(p, &r)| (p - Vec3::repeat(r), p + Vec3::repeat(r))),
-        )
-        .fold(None, |acc: Option<(Vec3, Vec3)>, (lo, hi)| {
-            Some(acc.map_or((lo, hi), |(a, b)| (a.inf(&lo), b.sup(&hi))))
-        })
-        .unwrap_or((Vec3::repeat(-1.0), Vec3::repeat(1.0)));
-    let pad = Vec3::repeat(SCENE_PAD * (hi - lo).max());
-    let bounds = (lo - pad, hi + pad);
+    let scene = Domain::around(&sim.walls, &sim.spheres.position, &sim.spheres.radius, 0.0);
+    let scene = scene.padded(SCENE_PAD * (scene.max - scene.min).max());
+    let bounds = (scene.min, scene.max);
     let (mut walls, mut dam, mut gates) = (Vec::new(), Vec::new(), Vec::new());
     let (mut centres, mut radii) = (Vec::new(), Vec::new());
     for (i, w) in sim.walls.iter().enumerate() {

@@ -251,11 +251,17 @@ impl Recorder {
             .map_err(|e| failed(&self.path, &e))
     }
 
-    /// Writes everything logged to the file.
-    pub fn close(self) -> Result<(), Error> {
+    /// Writes everything logged so far to the file (before a checkpoint, so that a run
+    /// killed after it and resumed loses no frame).
+    pub fn flush(&self) -> Result<(), Error> {
         self.stream
             .flush_blocking()
             .map_err(|e| failed(&self.path, &e))
+    }
+
+    /// Writes everything logged to the file.
+    pub fn close(self) -> Result<(), Error> {
+        self.flush()
     }
 }
 

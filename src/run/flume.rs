@@ -3,16 +3,19 @@
 //! the dam and the run ends at rest or at the scenario's duration.
 
 use super::time_loop::{self, Plan, Rest};
-use super::{announce, checked, resumed_layout, Context, FlumeEnd, RunOptions, RunOutcome};
+use super::{
+    announce, checked, restore, resumed_layout, Context, FlumeEnd, RunOptions, RunOutcome,
+};
 use crate::assembly::{self, pour, shape, SettledTank};
 use crate::body::BodyTemplate;
+use crate::checkpoint::Stage;
 use crate::error::Error;
 use crate::flume::Flume;
 use crate::material::MaterialTable;
 use crate::math::Vec3;
 use crate::measure::deposit::{self, Grains, Profile};
 use crate::measure::{FlumeMonitor, RestDetector};
-use crate::output::{Provenance, TimeSeries};
+use crate::output::Provenance;
 use crate::record::Scene;
 use crate::scenario::{ColumnSpec, FlumeSpec, Scenario, WallSpec};
 use crate::simulation::Simulation;
@@ -65,7 +68,9 @@ fn spec_of(scenario: &Scenario) -> Cow<'_, FlumeSpec> {
 /// Pours the scenario's assembly into the tank and settles it with the gate closed, until
 /// E_k / E_p stays below `assembly.settle.threshold` for `assembly.settle.hold`. Clumps are
 /// made as the paper made them (REFERENCE.md section 2): the spheres settle first, then each
-/// is replaced in place by its clump and the tank settles again.
+/// is replaced in place by its clump and the tank settles again. With an output folder in
+/// `options`, each phase writes checkpoints there like a run, and a settling checkpoint in
+/// `options.resume` continues its phase.
 pub fn settle(
     scenario: &Scenario,
     source: &str,
@@ -75,6 +80,11 @@ pub fn settle(
         .assembly
         .as_ref()
         .ok_or_else(|| Error::Usage(format!("{source}: has no [assembly] to settle")))?;
+    let cx = Context {
+        scenario,
+        source,
+        options,
+    };
     let Layout {
         mut templates,
         walls,
@@ -87,14 +97,33 @@ pub fn settle(
         2
     };
     let dt = scenario.simulation.dt;
-    let mut time = 0.0;
-    for phase in 0..phases {
-        if phase == 1 {
+    let resume = options.resume.as_ref().and_then(|c| match c.stage {
+        Stage::Settling { phase, time_before } => Some((c, phase, time_before)),
+        Stage::Run => None,
+    });
+    let (first, mut time) = resume.map_or((0, 0.0), |(_, p, t)| (p, t));
+    if let Some((c, ..)) = resume {
+        templates.clone_from(&c.origin.templates);
+    }
+    for phase in first..phases {
+        let resumed = resume.filter(|r| r.1 == phase).map(|r| r.0);
+        if phase == 1 && resumed.is_none() {
             shape(&mut templates[own..], &a.alphas, scenario.simulation.seed);
         }
         let mut sim = Simulation::with_layout(scenario, templates.clone(), walls.clone());
-        let contact = checked(&sim, scenario)?;
+        let contact = checked(&mut sim, scenario, source)?;
         announce(&sim, &contact);
+        let built = Layout {
+            templates: templates.clone(),
+            walls: walls.clone(),
+            posts: Vec::new(),
+        };
+        let stage = Stage::Settling {
+            phase,
+            time_before: time,
+        };
+        let mut writer = cx.checkpoints(stage, &built, None);
+        let series = restore(&mut sim, resumed);
         eprintln!(
             "slitflow: settling {}{} in the tank, gate closed",
             if a.name.is_empty() {
@@ -116,14 +145,16 @@ pub fn settle(
                 every: ((scenario.output.interval / dt).round() as u64).max(1),
                 progress: options.progress,
                 rest: Some(Rest {
-                    detector: RestDetector::new(a.settle.threshold, a.settle.hold),
+                    detector: resumed
+                        .and_then(|c| c.rest.clone())
+                        .unwrap_or_else(|| RestDetector::new(a.settle.threshold, a.settle.hold)),
                     ratio: &ratio,
                 }),
                 monitor: None,
                 recorder: None,
-                checkpoint: None,
+                checkpoint: writer.as_mut(),
                 stop: options.stop.as_deref(),
-                series: TimeSeries::default(),
+                series,
             },
         );
         if let Some(e) = end.failure {
@@ -191,7 +222,7 @@ fn settled_tank(cx: &Context) -> Result<SettledTank, Error> {
 pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
     let scenario = cx.scenario;
     let spec = spec_of(scenario);
-    let built = match &cx.options.resume {
+    let built = match cx.resumed_run() {
         Some(c) => resumed_layout(c)?,
         None => {
             let tank = match &scenario.assembly {
@@ -207,7 +238,7 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
         .map(|t| t.shape.replaced_radius)
         .collect();
     let mut sim = Simulation::with_layout(scenario, built.templates.clone(), built.walls.clone());
-    let contact = checked(&sim, scenario)?;
+    let contact = checked(&mut sim, scenario, cx.source)?;
     announce(&sim, &contact);
     let posts = &built.posts;
     let diameters = sim
@@ -219,7 +250,7 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
         });
     let gravity = Vec3::from(scenario.simulation.gravity).norm();
     let flume = Flume::new(&spec);
-    let resume = cx.options.resume.as_ref();
+    let resume = cx.resumed_run();
     let mut monitor = match resume {
         Some(c) => c.monitor.clone(),
         None => scenario
@@ -238,8 +269,8 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
             .as_ref()
             .map(|c| column_height(c, &flume, &sim, d_max)),
     };
-    let mut writer = cx.checkpoints(&built, settled_height);
-    let series = cx.resume(&mut sim);
+    let mut writer = cx.checkpoints(Stage::Run, &built, settled_height);
+    let series = restore(&mut sim, resume);
     let time_unit = match (settled_height, &monitor) {
         (Some(h), _) => (h / gravity).sqrt(),
         (None, m) => m.as_ref().expect("a flume run has a monitor").time_unit(),

@@ -10,15 +10,15 @@ pub use flume::{layout, settle, Layout};
 use crate::assembly;
 use crate::material::MaterialTable;
 
-use crate::checkpoint::{Checkpoint, Origin, Writer};
+use crate::checkpoint::{Checkpoint, Origin, Stage, Writer};
 use crate::error::Error;
 use crate::measure::deposit::{ColumnResults, Profile};
 use crate::measure::runout::runout;
-use crate::measure::{FlumeMonitor, FlumeResults};
-use crate::output::{EnergyFractions, Provenance, Summary, TimeSeries};
+use crate::measure::{FlumeMonitor, FlumeResults, MassBalance};
+use crate::output::{EnergyFractions, GuardsApplied, Provenance, Summary, TimeSeries};
 use crate::record::{Recorder, Scene};
-use crate::scenario::Scenario;
-use crate::simulation::Simulation;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::simulation::{Simulation, Touching};
 use crate::timestep::{self, ContactTime};
 use std::path::PathBuf;
 use std::sync::atomic::AtomicUsize;
@@ -59,26 +59,69 @@ pub struct RunOutcome {
     pub simulation: Simulation,
 }
 
-/// Builds the simulation of a validated scenario (for a flume with an assembly: the poured,
-/// unsettled tank) and checks its time step against the shortest contact.
-pub fn prepare(scenario: &Scenario) -> Result<(Simulation, ContactTime), Error> {
-    let sim = match scenario.flume_spec() {
+/// Builds the simulation of a validated scenario read from `source` (for a flume with an
+/// assembly: the poured, unsettled tank) and checks its start for overlaps and its time step
+/// against the shortest contact.
+pub fn prepare(scenario: &Scenario, source: &str) -> Result<(Simulation, ContactTime), Error> {
+    let mut sim = match scenario.flume_spec() {
         Some(_) => {
             let l = layout(scenario, None)?;
             Simulation::with_layout(scenario, l.templates, l.walls)
         }
         None => Simulation::new(scenario),
     };
-    let contact = checked(&sim, scenario)?;
+    let contact = checked(&mut sim, scenario, source)?;
     Ok((sim, contact))
 }
 
-/// The shortest contact of `sim`, checked against the scenario's time step.
-fn checked(sim: &Simulation, scenario: &Scenario) -> Result<ContactTime, Error> {
+/// The shortest contact of `sim`, checked against the scenario's time step, after checking
+/// that no two bodies (or a body and a wall) start overlapped (`scenario` read from
+/// `source`).
+fn checked(sim: &mut Simulation, scenario: &Scenario, source: &str) -> Result<ContactTime, Error> {
     let contact = timestep::shortest_contact(sim)
         .ok_or_else(|| Error::Usage("the scenario has no spheres".into()))?;
-    timestep::check(&scenario.simulation, &contact)?;
+    unoverlapped(sim, scenario, source)?;
+    timestep::check(&scenario.simulation, &contact, source)?;
     Ok(contact)
+}
+
+/// Refuses a start whose deepest contact exceeds `guards.max_initial_overlap` of its smaller
+/// radius, naming both sides by their scenario entries (bad input, exit code 2).
+fn unoverlapped(sim: &mut Simulation, scenario: &Scenario, source: &str) -> Result<(), Error> {
+    let limit = scenario.guards.max_initial_overlap;
+    let d = sim.deepest_contact();
+    if d.ratio <= limit {
+        return Ok(());
+    }
+    let named = |body: usize| {
+        let own = scenario.bodies.len();
+        if body < own {
+            return format!("`bodies[{body}]`");
+        }
+        let mut first = own;
+        for (k, l) in scenario.lattices.iter().enumerate() {
+            if body < first + l.len() {
+                return format!("body {} of `lattices[{k}]`", body - first);
+            }
+            first += l.len();
+        }
+        format!("body {} of the assembly", body - first)
+    };
+    let partner = match d.partner {
+        Touching::Body(b) => named(b),
+        Touching::Wall(w) if w < scenario.walls.len() => format!("`walls[{w}]`"),
+        Touching::Wall(w) => format!("wall {} of the flume", w - scenario.walls.len()),
+    };
+    Err(ScenarioError::new(
+        source,
+        "guards.max_initial_overlap",
+        format!(
+            "{} starts overlapping {partner} by {:.3} of the smaller radius, more than {limit}",
+            named(d.body),
+            d.ratio
+        ),
+    )
+    .into())
 }
 
 /// Runs `scenario` (read from `source`). A run that goes unstable stops there, still writes
@@ -93,7 +136,7 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
     if scenario.flume_spec().is_some() {
         return flume::run(&cx);
     }
-    let layout = match &options.resume {
+    let layout = match cx.resumed_run() {
         Some(c) => resumed_layout(c)?,
         None => Layout {
             templates: assembly::templates(scenario, &MaterialTable::from_scenario(scenario)),
@@ -102,10 +145,10 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
         },
     };
     let mut sim = Simulation::with_layout(scenario, layout.templates.clone(), layout.walls.clone());
-    let contact = checked(&sim, scenario)?;
+    let contact = checked(&mut sim, scenario, source)?;
     announce(&sim, &contact);
-    let mut writer = cx.checkpoints(&layout, None);
-    let series = cx.resume(&mut sim);
+    let mut writer = cx.checkpoints(Stage::Run, &layout, None);
+    let series = restore(&mut sim, cx.resumed_run());
     let mut recorder = cx.recorder(
         &sim,
         &Scene {
@@ -119,6 +162,25 @@ pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<Ru
     plan.series = series;
     let end = time_loop::run(&mut sim, plan);
     cx.finish(sim, &contact, (end, recorder), None)
+}
+
+/// Continues `sim` from checkpoint `c`, if any, and returns the energy samples taken before
+/// it.
+fn restore(sim: &mut Simulation, c: Option<&Checkpoint>) -> TimeSeries {
+    match c {
+        Some(c) => {
+            sim.restore(c.state.clone());
+            eprintln!(
+                "slitflow: resumed at step {} (t = {:.4} s)",
+                sim.step,
+                sim.time()
+            );
+            TimeSeries {
+                rows: c.series.clone(),
+            }
+        }
+        None => TimeSeries::default(),
+    }
 }
 
 /// The bodies and walls a checkpoint's run was built from.
@@ -180,9 +242,23 @@ impl Context<'_> {
         Provenance::new(self.scenario, self.source, &self.options.overrides)
     }
 
-    /// The checkpoint writer of a run built from `layout` (and, for a column, of settled
-    /// height `settled_height`, m), when it has an output folder.
-    fn checkpoints(&self, layout: &Layout, settled_height: Option<f64>) -> Option<Writer> {
+    /// The checkpoint being resumed, when it was written in the run itself (not while
+    /// settling its tank).
+    fn resumed_run(&self) -> Option<&Checkpoint> {
+        self.options
+            .resume
+            .as_ref()
+            .filter(|c| c.stage == Stage::Run)
+    }
+
+    /// The checkpoint writer of `stage` of a run built from `layout` (and, for a column, of
+    /// settled height `settled_height`, m), when it has an output folder.
+    fn checkpoints(
+        &self,
+        stage: Stage,
+        layout: &Layout,
+        settled_height: Option<f64>,
+    ) -> Option<Writer> {
         let dir = self.options.out_dir.as_ref()?;
         let out = &self.scenario.output;
         let dt = self.scenario.simulation.dt;
@@ -193,31 +269,12 @@ impl Context<'_> {
         );
         Some(Writer::new(
             dir,
-            origin,
+            (stage, origin),
             out.checkpoint_interval
                 .map(|i| ((i / dt).round() as u64).max(1)),
             (out.checkpoint_minutes > 0.0)
                 .then(|| Duration::from_secs_f64(60.0 * out.checkpoint_minutes)),
         ))
-    }
-
-    /// Continues `sim` from the checkpoint being resumed, if any, and returns the energy
-    /// samples taken before it.
-    fn resume(&self, sim: &mut Simulation) -> TimeSeries {
-        match &self.options.resume {
-            Some(c) => {
-                sim.restore(c.state.clone());
-                eprintln!(
-                    "slitflow: resumed at step {} (t = {:.4} s)",
-                    sim.step,
-                    sim.time()
-                );
-                TimeSeries {
-                    rows: c.series.clone(),
-                }
-            }
-            None => TimeSeries::default(),
-        }
     }
 
     /// The recording of the run, when it writes one.
@@ -234,10 +291,21 @@ impl Context<'_> {
         &self,
         mut sim: Simulation,
         contact: &ContactTime,
-        (end, recorder): (LoopEnd, Option<Recorder>),
+        (mut end, recorder): (LoopEnd, Option<Recorder>),
         flume: Option<FlumeEnd>,
     ) -> Result<RunOutcome, Error> {
         let (scenario, options) = (self.scenario, self.options);
+        let by_side = flume
+            .as_ref()
+            .and_then(|f| f.flume.as_ref())
+            .and_then(|(_, m)| m.masses_by_side(&sim.bodies.mass));
+        let mass_balance = MassBalance::new(&sim.bodies, sim.initial_mass(), by_side);
+        if !mass_balance.holds() && end.failure.is_none() {
+            end.failure = Some(Error::MassBalance(format!(
+                "the parts differ from the {:.6} kg at the start by {:.3e} of it: {:?}",
+                mass_balance.total_kg, mass_balance.closure_error, mass_balance
+            )));
+        }
         let last = *end
             .series
             .rows
@@ -275,6 +343,12 @@ impl Context<'_> {
             bodies: sim.bodies.len(),
             spheres: sim.spheres.len(),
             total_mass_kg: sim.bodies.total_mass(),
+            mass_balance,
+            guards: GuardsApplied {
+                max_speed_m_s: sim.max_speed(),
+                domain_min_m: sim.domain().min.into(),
+                domain_max_m: sim.domain().max.into(),
+            },
             e0_j: e0,
             energy: EnergyFractions::new(&last, e0, worst),
             runout_m: deposit.as_ref().map_or_else(
@@ -293,7 +367,7 @@ impl Context<'_> {
             candidate_pairs: sim.sphere_contacts.len() + sim.wall_contacts.len(),
             neighbour_rebuilds: sim.rebuilds(),
             wall_time_s: end.wall_time,
-            particle_steps_per_second: sim.bodies.len() as f64 * sim.step as f64
+            particle_steps_per_second: sim.bodies.len() as f64 * end.steps_taken as f64
                 / end.wall_time.max(1e-9),
             flume: results,
             column,

@@ -7,8 +7,8 @@
 //!    `output.record_interval`, into the recording.
 //!
 //! After the last step all three run once more on the final state, then progress is shown.
-//! Between two steps, when one is due or a signal has come, a checkpoint is written
-//! ([`crate::checkpoint`]); after a signal the loop then stops.
+//! Between two steps, when one is due or a signal has come, the recording is flushed and a
+//! checkpoint written ([`crate::checkpoint`]); after a signal the loop then stops.
 
 use crate::checkpoint::Writer;
 use crate::energy::EnergySample;
@@ -98,6 +98,9 @@ impl Plan<'_> {
         let signal = self.stop.map_or(0, |s| s.load(Ordering::Relaxed));
         let written = match self.checkpoint.as_deref_mut() {
             Some(w) if signal != 0 || w.due(n) => {
+                if let Some(r) = self.recorder.as_deref() {
+                    r.flush()?;
+                }
                 let rest = self.rest.as_ref().map(|r| &r.detector);
                 let monitor = self.monitor.as_ref().map(|(m, _)| &**m);
                 Some(w.write(sim, &series.rows, rest, monitor)?)
@@ -140,6 +143,9 @@ pub struct LoopEnd {
     pub at_rest: bool,
     /// Wall-clock time of the loop, s.
     pub wall_time: f64,
+    /// Steps the loop took (those of this process: a resumed run counts from its
+    /// checkpoint).
+    pub steps_taken: u64,
 }
 
 /// Steps `sim` from its current step to `plan.steps` by `plan`.
@@ -207,6 +213,7 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
         failure,
         at_rest,
         wall_time: start.elapsed().as_secs_f64(),
+        steps_taken: sim.step - first,
     }
 }
 

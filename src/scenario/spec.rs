@@ -178,18 +178,48 @@ pub struct GuardSpec {
     /// paper's contacts stay near 1e-3).
     #[serde(default = "default_max_overlap")]
     pub max_overlap: f64,
-    /// Largest speed of a body, m/s (100 by default: a fall of 500 m).
-    #[serde(default = "default_max_speed")]
-    pub max_speed: f64,
+    /// Largest overlap of a contact at the start, as a fraction of its smaller radius (0.01
+    /// by default): bodies placed deeper into each other or into a wall are bad input.
+    #[serde(default = "default_max_initial_overlap")]
+    pub max_initial_overlap: f64,
+    /// Largest speed of a body, m/s. By default five times the larger of the free-fall
+    /// speed over the domain's height, sqrt(2 g H) (H: the scene's height at the start plus
+    /// twice `domain_margin`), and the fastest body's speed at the start.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_speed: Option<f64>,
+    /// How far the domain reaches beyond the scene's bounds at the start (every finite wall
+    /// and every sphere), m (1 by default); it has no top (no bound against gravity: a body
+    /// thrown up falls back). A body whose centre leaves it has gone through a wall or off
+    /// the geometry.
+    #[serde(default = "default_domain_margin")]
+    pub domain_margin: f64,
+    /// What a body leaving the domain does to the run.
+    #[serde(default)]
+    pub on_escape: EscapePolicy,
 }
 
 impl Default for GuardSpec {
     fn default() -> Self {
         Self {
             max_overlap: default_max_overlap(),
-            max_speed: default_max_speed(),
+            max_initial_overlap: default_max_initial_overlap(),
+            max_speed: None,
+            domain_margin: default_domain_margin(),
+            on_escape: EscapePolicy::default(),
         }
     }
+}
+
+/// What a body leaving the domain does to the run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EscapePolicy {
+    /// The run stops there as unstable, naming the body and the step.
+    #[default]
+    Stop,
+    /// The body is frozen where it left (its kinetic energy booked as escaped) and its mass
+    /// counted as escaped in every mass balance; the run goes on.
+    Continue,
 }
 
 /// A material (paper Table 1).
@@ -368,8 +398,12 @@ fn default_max_overlap() -> f64 {
     0.5
 }
 
-fn default_max_speed() -> f64 {
-    100.0
+fn default_max_initial_overlap() -> f64 {
+    0.01
+}
+
+fn default_domain_margin() -> f64 {
+    1.0
 }
 
 fn default_output_interval() -> f64 {

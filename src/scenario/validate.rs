@@ -26,7 +26,11 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         format!("must lie in (0, 1), got {}", s.output.runout_mass_fraction),
     )?;
     v.positive(s.guards.max_overlap, "guards.max_overlap")?;
-    v.positive(s.guards.max_speed, "guards.max_speed")?;
+    v.positive(s.guards.max_initial_overlap, "guards.max_initial_overlap")?;
+    if let Some(m) = s.guards.max_speed {
+        v.positive(m, "guards.max_speed")?;
+    }
+    v.positive(s.guards.domain_margin, "guards.domain_margin")?;
 
     let mut names = BTreeSet::new();
     for (i, m) in s.materials.iter().enumerate() {
@@ -114,11 +118,10 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         known(&l.material, &at("material"))?;
         particle_materials.insert(l.material.as_str());
     }
-    let bodies = s.bodies.len()
-        + s.lattices.iter().map(|l| l.len()).sum::<usize>()
-        + s.assembly.as_ref().map_or(0, |a| a.count);
+    // An assembly's own count is checked with the assembly.
+    let bodies = s.bodies.len() + s.lattices.iter().map(|l| l.len()).sum::<usize>();
     v.ensure(
-        bodies > 0,
+        bodies > 0 || s.assembly.is_some(),
         "bodies",
         "the scenario has no bodies (no [[bodies]], [[lattices]] or [assembly])",
     )?;

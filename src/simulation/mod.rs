@@ -17,11 +17,40 @@ use crate::detection::{BvhSearch, Detector, GridSearch, Search, SkinTracker};
 use crate::energy::{EnergyLedger, StepEnergy};
 use crate::engine::core;
 use crate::engine::rapier::RapierModel;
-use crate::geometry::Wall;
+use crate::geometry::{Domain, Wall};
 use crate::material::MaterialTable;
 use crate::math::Vec3;
 use crate::scenario::{EngineKind, GuardSpec, Scenario, WallSpec};
 use forces::{Deepest, PairForce};
+
+/// The deepest contact of a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeepestContact {
+    /// Overlap U_n over the smaller radius (0 when nothing touches).
+    pub ratio: f64,
+    /// The body of the contact's first sphere.
+    pub body: usize,
+    /// What it touches.
+    pub partner: Touching,
+}
+
+/// What a body touches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Touching {
+    /// Another body (its index).
+    Body(usize),
+    /// A wall (its index into [`Simulation::walls`]).
+    Wall(usize),
+}
+
+impl std::fmt::Display for Touching {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Touching::Body(b) => write!(f, "body {b}"),
+            Touching::Wall(w) => write!(f, "wall {w}"),
+        }
+    }
+}
 
 /// Everything one run advances.
 pub struct Simulation {
@@ -57,6 +86,9 @@ pub struct Simulation {
     evaluated: Option<StepEnergy>,
     deepest: Deepest,
     guards: GuardSpec,
+    domain: Domain,
+    max_speed: f64,
+    initial_mass: f64,
 }
 
 impl Simulation {
@@ -89,12 +121,28 @@ impl Simulation {
                 Search::Grid(GridSearch::default()),
             ),
         };
-        let walls = walls
+        let walls: Vec<Wall> = walls
             .iter()
             .map(|w| Wall::from_spec(w, &materials))
             .collect();
+        let gravity = Vec3::from(scenario.simulation.gravity);
+        let domain = Domain::around(
+            &walls,
+            &spheres.position,
+            &spheres.radius,
+            scenario.guards.domain_margin,
+        )
+        .open_against(&gravity);
+        let max_speed = scenario.guards.max_speed.unwrap_or_else(|| {
+            let closed = Domain::around(
+                &walls,
+                &spheres.position,
+                &spheres.radius,
+                scenario.guards.domain_margin,
+            );
+            default_max_speed(&closed, &gravity, &bodies.velocity)
+        });
         Self {
-            bodies,
             spheres,
             walls,
             materials,
@@ -102,7 +150,7 @@ impl Simulation {
             wall_contacts: ContactList::default(),
             rapier,
             ledger: EnergyLedger::default(),
-            gravity: Vec3::from(scenario.simulation.gravity),
+            gravity,
             dt: scenario.simulation.dt,
             step: 0,
             times: StageTimes::default(),
@@ -117,12 +165,33 @@ impl Simulation {
             evaluated: None,
             deepest: Deepest::default(),
             guards: scenario.guards.clone(),
+            domain,
+            max_speed,
+            initial_mass: bodies.total_mass(),
+            bodies,
         }
     }
 
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.step as f64 * self.dt
+    }
+
+    /// The box the bodies' centres must stay in: the scene's bounds at the start plus
+    /// `guards.domain_margin`, open against gravity, m.
+    pub fn domain(&self) -> Domain {
+        self.domain
+    }
+
+    /// Largest speed of a body before the run counts as unstable, m/s:
+    /// `guards.max_speed`, or the default derived from the geometry.
+    pub fn max_speed(&self) -> f64 {
+        self.max_speed
+    }
+
+    /// Mass of the bodies as built, kg: what the mass balance is checked against.
+    pub fn initial_mass(&self) -> f64 {
+        self.initial_mass
     }
 
     /// Number of candidate-list rebuilds so far.
@@ -144,4 +213,19 @@ impl Simulation {
         model.sync(&self.bodies);
         Some(model)
     }
+}
+
+/// The default speed limit, m/s: five times the larger of the free-fall speed sqrt(2 g H)
+/// over the height H of `domain` along `gravity` (m/s^2) and the fastest of `velocities`
+/// (m/s) at the start; 1 m/s at least.
+fn default_max_speed(domain: &Domain, gravity: &Vec3, velocities: &[Vec3]) -> f64 {
+    let g = gravity.norm();
+    let height = if g > 0.0 {
+        (domain.max - domain.min).dot(&gravity.abs()) / g
+    } else {
+        0.0
+    };
+    let fall = (2.0 * g * height).sqrt();
+    let fastest = velocities.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    (5.0 * fall.max(fastest)).max(1.0)
 }

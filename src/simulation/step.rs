@@ -11,11 +11,12 @@
 //!
 //! Recording (time series, summaries) is done by the caller from [`Simulation::sample`].
 
-use super::{forces, Simulation, StageTimes};
+use super::{forces, DeepestContact, Simulation, StageTimes, Touching};
 use crate::contact::law::{PairParams, Partner, Side};
 use crate::dynamics::integrate;
 use crate::energy::EnergySample;
 use crate::error::Error;
+use crate::scenario::EscapePolicy;
 use std::time::Instant;
 
 impl Simulation {
@@ -59,13 +60,9 @@ impl Simulation {
     pub fn integrate(&mut self) -> Result<(), Error> {
         self.evaluate();
         self.check_overlap()?;
+        self.check_domain()?;
         let start = Instant::now();
-        let bad = integrate(
-            &mut self.bodies,
-            &self.gravity,
-            self.guards.max_speed,
-            self.dt,
-        );
+        let bad = integrate(&mut self.bodies, &self.gravity, self.max_speed, self.dt);
         self.spheres.update_positions(&self.bodies);
         StageTimes::lap(&mut self.times.integrate, start);
         self.evaluated = None;
@@ -76,8 +73,8 @@ impl Simulation {
                 body,
                 what: if speed.is_finite() {
                     format!(
-                        "speed {speed:.3e} m/s above guards.max_speed = {} m/s",
-                        self.guards.max_speed
+                        "speed {speed:.3e} m/s above guards.max_speed = {:.3} m/s",
+                        self.max_speed
                     )
                 } else {
                     "position, velocity or angular velocity is not finite".into()
@@ -87,27 +84,84 @@ impl Simulation {
         }
     }
 
+    /// The deepest contact of this step (evaluated first if it was not): its overlap over
+    /// the smaller radius, its body and what that touches.
+    pub fn deepest_contact(&mut self) -> DeepestContact {
+        self.evaluate();
+        let d = self.deepest;
+        let body = |s: u32| self.spheres.body[s as usize] as usize;
+        DeepestContact {
+            ratio: d.ratio,
+            body: body(d.pair.0),
+            partner: if d.wall {
+                Touching::Wall(d.pair.1 as usize)
+            } else {
+                Touching::Body(body(d.pair.1))
+            },
+        }
+    }
+
     /// Fails when this step's deepest contact exceeds `guards.max_overlap` of its smaller
     /// radius, naming the bodies.
-    fn check_overlap(&self) -> Result<(), Error> {
-        let d = self.deepest;
+    fn check_overlap(&mut self) -> Result<(), Error> {
+        let d = self.deepest_contact();
         if d.ratio <= self.guards.max_overlap {
             return Ok(());
         }
-        let body = |s: u32| self.spheres.body[s as usize];
-        let partner = if d.wall {
-            format!("wall {}", d.pair.1)
-        } else {
-            format!("body {}", body(d.pair.1))
-        };
         Err(Error::Unstable {
             step: self.step,
-            body: body(d.pair.0) as usize,
+            body: d.body,
             what: format!(
-                "overlap of {:.3} of the smaller radius with {partner}, above guards.max_overlap = {}",
-                d.ratio, self.guards.max_overlap
+                "overlap of {:.3} of the smaller radius with {}, above guards.max_overlap = {}",
+                d.ratio, d.partner, self.guards.max_overlap
             ),
         })
+    }
+
+    /// Checks every moving body's centre against the domain: under `guards.on_escape =
+    /// "stop"` the first body outside fails the step, naming it; under "continue" each is
+    /// frozen where it is, its kinetic energy booked as escaped, and reported on stderr.
+    fn check_domain(&mut self) -> Result<(), Error> {
+        let d = self.domain;
+        let outside: Vec<usize> = (0..self.bodies.len())
+            .filter(|&i| !self.bodies.frozen[i] && !d.contains(&self.bodies.position[i]))
+            .collect();
+        for i in outside {
+            let p = self.bodies.position[i];
+            let what = format!(
+                "left the domain at ({:.3}, {:.3}, {:.3}) m, outside ({:.3}, {:.3}, {:.3}) to \
+                 ({:.3}, {:.3}, {:.3}) m (the scene's bounds plus guards.domain_margin = {} m)",
+                p.x,
+                p.y,
+                p.z,
+                d.min.x,
+                d.min.y,
+                d.min.z,
+                d.max.x,
+                d.max.y,
+                d.max.z,
+                self.guards.domain_margin
+            );
+            match self.guards.on_escape {
+                EscapePolicy::Stop => {
+                    return Err(Error::Unstable {
+                        step: self.step,
+                        body: i,
+                        what,
+                    })
+                }
+                EscapePolicy::Continue => {
+                    let kinetic = self.bodies.freeze(i, &self.gravity, self.dt);
+                    self.ledger.escape(kinetic);
+                    eprintln!(
+                        "slitflow: step {}: body {i} {what}; frozen there and counted as \
+                         escaped (guards.on_escape = \"continue\")",
+                        self.step
+                    );
+                }
+            }
+        }
+        Ok(())
     }
 
     /// One whole step: [`Simulation::evaluate`] then [`Simulation::integrate`].

@@ -24,6 +24,7 @@ pub const COLUMNS: &[(&str, &str)] = &[
     ("trapping_efficiency", "trapping_efficiency"),
     ("passed_through_slits", "passed_through_slits"),
     ("overtopped", "overtopped"),
+    ("escaped_kg", "mass_balance.escaped_kg"),
     ("arrival_t_star", "front.arrival_t_star"),
     ("front_velocity_m_s", "front.velocity"),
     ("front_depth_m", "front.depth"),

@@ -33,42 +33,42 @@ damping = {beta}
     )
 }
 
+/// A `[[walls]]` plane through `point` with `normal` into the domain, made of `wall`.
+pub fn plane(point: [f64; 3], normal: [f64; 3]) -> String {
+    format!(
+        "\n[[walls]]\nshape = \"plane\"\npoint = {point:?}\nnormal = {normal:?}\nmaterial = \"wall\"\n"
+    )
+}
+
 /// Planes bounding the box [0, size] (open at the top), made of `wall`.
 pub fn box_walls(size: [f64; 3]) -> String {
     let [x, y, _] = size;
-    format!(
-        r#"
-[[walls]]
-shape = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "wall"
+    [
+        plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        plane([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        plane([x, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+        plane([0.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        plane([0.0, y, 0.0], [0.0, -1.0, 0.0]),
+    ]
+    .concat()
+}
 
-[[walls]]
-shape = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [1.0, 0.0, 0.0]
-material = "wall"
-
-[[walls]]
-shape = "plane"
-point = [{x}, 0.0, 0.0]
-normal = [-1.0, 0.0, 0.0]
-material = "wall"
-
-[[walls]]
-shape = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-material = "wall"
-
-[[walls]]
-shape = "plane"
-point = [0.0, {y}, 0.0]
-normal = [0.0, -1.0, 0.0]
-material = "wall"
-"#
-    )
+/// The `.toml` files under `dir`, recursively, sorted.
+pub fn toml_files(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut files = Vec::new();
+    let mut dirs = vec![dir.to_path_buf()];
+    while let Some(d) = dirs.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "toml") {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    files
 }
 
 /// A scenario of one body (`body`, a `[[bodies]]` entry's fields) without gravity or walls,
