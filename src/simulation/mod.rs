@@ -126,22 +126,17 @@ impl Simulation {
             .map(|w| Wall::from_spec(w, &materials))
             .collect();
         let gravity = Vec3::from(scenario.simulation.gravity);
-        let domain = Domain::around(
+        let closed = Domain::around(
             &walls,
             &spheres.position,
             &spheres.radius,
             scenario.guards.domain_margin,
-        )
-        .open_against(&gravity);
-        let max_speed = scenario.guards.max_speed.unwrap_or_else(|| {
-            let closed = Domain::around(
-                &walls,
-                &spheres.position,
-                &spheres.radius,
-                scenario.guards.domain_margin,
-            );
-            default_max_speed(&closed, &gravity, &bodies.velocity)
-        });
+        );
+        let max_speed = scenario
+            .guards
+            .max_speed
+            .unwrap_or_else(|| default_max_speed(&closed, &gravity, &bodies.velocity));
+        let domain = closed.open_against(&gravity);
         Self {
             spheres,
             walls,
