@@ -23,6 +23,8 @@ pub struct BenchResult {
     pub threads: usize,
     /// Touching contacts at the end of the timed steps.
     pub contacts: usize,
+    /// Candidate pairs (sphere-sphere and sphere-wall) at the end of the timed steps.
+    pub candidates: usize,
     /// Number of bodies.
     pub bodies: usize,
     /// Timed steps.
@@ -33,6 +35,9 @@ pub struct BenchResult {
     pub wall_time_s: f64,
     /// Candidate-list rebuilds during the timed steps.
     pub rebuilds: u64,
+    /// Peak resident memory of the process, bytes (`VmHWM` of /proc/self/status; `None`
+    /// where the system does not tell).
+    pub peak_memory_bytes: Option<u64>,
     /// Wall-clock time per stage of the timed steps.
     #[serde(skip)]
     pub stage_times: StageTimes,
@@ -64,11 +69,21 @@ pub fn run(scenario: &Scenario, source: &str, steps: u64) -> Result<BenchResult,
         particle_steps_per_second: sim.bodies.len() as f64 * steps as f64 / wall,
         threads: rayon::current_num_threads(),
         contacts,
+        candidates: sim.sphere_contacts.len() + sim.wall_contacts.len(),
         bodies: sim.bodies.len(),
         steps,
         settle_steps,
         wall_time_s: wall,
         rebuilds: sim.rebuilds() - rebuilds,
+        peak_memory_bytes: peak_memory(),
         stage_times: sim.times.clone(),
     })
+}
+
+/// Peak resident memory of this process, bytes, from /proc/self/status (Linux).
+fn peak_memory() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }

@@ -6,7 +6,21 @@ use rayon::prelude::*;
 use std::ops::AddAssign;
 
 /// Items per chunk of parallel work.
-pub const CHUNK: usize = 2048;
+pub const CHUNK: usize = 256;
+
+/// Length of each thread's piece when `n` items are cut into one contiguous piece per thread
+/// of the current pool, a whole number of chunks. The passes over bodies and spheres of a
+/// step (staleness of the lists, domain check, integration, sphere placement) cut them this
+/// way, so a thread works on the same bodies in every pass and their data stay in its core's
+/// cache: cut differently in each pass, or in small chunks taken by whichever thread was
+/// free, they moved between the cores every pass, and two threads ran no faster than one
+/// (the force pass has its own cut, [`crate::contact::partition::Partition`], near this one).
+pub fn piece(n: usize) -> usize {
+    n.div_ceil(CHUNK)
+        .div_ceil(rayon::current_num_threads())
+        .max(1)
+        * CHUNK
+}
 
 /// Sum of `f(i)` for i in 0..n, added within chunks in index order and then chunk by chunk.
 pub fn sum<T, F>(n: usize, f: F) -> T

@@ -51,7 +51,7 @@ fn another_seed_gives_another_assembly() {
 }
 
 #[test]
-fn one_and_two_threads_give_the_same_bits() {
+fn one_two_and_three_threads_give_the_same_bits() {
     let text = COLUMN_COLLAPSE.replace("duration = 1.5", "duration = 0.45");
     let s = parse_str(&text, "<test>").unwrap();
     let on = |threads| {
@@ -65,10 +65,11 @@ fn one_and_two_threads_give_the_same_bits() {
         })
         .unwrap()
     };
-    let (one, two) = (on(1), on(2));
+    let (one, two, three) = (on(1), on(2), on(3));
     assert!(
         one.0.last().unwrap().contacts > 100,
         "too few contacts to tell"
     );
     assert_eq!(one, two);
+    assert_eq!(one, three, "three pieces, two of them cut unevenly");
 }

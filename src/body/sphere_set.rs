@@ -3,6 +3,7 @@
 use super::{BodyIndex, BodySet};
 use crate::material::MaterialId;
 use crate::math::Vec3;
+use crate::parallel::piece;
 use rayon::prelude::*;
 
 /// Every sphere of every body, as flat arrays. A body's spheres are contiguous.
@@ -43,17 +44,20 @@ impl SphereSet {
     /// Places every sphere from its body's pose.
     pub fn update_positions(&mut self, bodies: &BodySet) {
         let (body, offset) = (&self.body, &self.offset);
+        let span = piece(self.position.len());
         self.position
-            .par_iter_mut()
-            .with_min_len(1024)
+            .par_chunks_mut(span)
             .enumerate()
-            .for_each(|(k, p)| {
-                let b = body[k] as usize;
-                *p = if offset[k] == Vec3::zeros() {
-                    bodies.position[b]
-                } else {
-                    bodies.position[b] + bodies.orientation[b] * offset[k]
-                };
+            .for_each(|(c, positions)| {
+                for (j, p) in positions.iter_mut().enumerate() {
+                    let k = c * span + j;
+                    let b = body[k] as usize;
+                    *p = if offset[k] == Vec3::zeros() {
+                        bodies.position[b]
+                    } else {
+                        bodies.position[b] + bodies.orientation[b] * offset[k]
+                    };
+                }
             });
     }
 }

@@ -605,15 +605,23 @@ fn execute(command: Command) -> Result<bool, Error> {
             } else {
                 println!(
                     "{:.3e} particle-steps/s ({} bodies, {} steps in {:.2} s, {} threads, \
-                     {} contacts, {} rebuilds)",
+                     {} contacts of {} candidates, {} rebuilds)",
                     r.particle_steps_per_second,
                     r.bodies,
                     r.steps,
                     r.wall_time_s,
                     r.threads,
                     r.contacts,
+                    r.candidates,
                     r.rebuilds
                 );
+                if let Some(bytes) = r.peak_memory_bytes {
+                    println!(
+                        "peak memory {:.1} MB ({:.2} kB per body)",
+                        bytes as f64 / 1e6,
+                        bytes as f64 / 1e3 / r.bodies as f64
+                    );
+                }
             }
             if profile {
                 eprint!("stage times:\n{}", r.stage_times);

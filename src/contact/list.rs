@@ -4,6 +4,7 @@
 
 use super::law::{tangential::History, PairParams};
 use crate::body::SphereIndex;
+use rayon::prelude::*;
 
 /// Candidate pairs of a sphere (first) with a partner (second: another sphere of higher index,
 /// or a wall), sorted, with per-pair coefficients and tangential history.
@@ -30,13 +31,14 @@ impl ContactList {
 
     /// Replaces the candidates by `pairs` (any order; repeats are dropped), mixing
     /// coefficients with `params` and keeping the history of every pair that was already a
-    /// candidate.
+    /// candidate. Sorting and mixing run on the pool's threads; the list is the same on any
+    /// number of them.
     pub fn replace(
         &mut self,
         mut pairs: Vec<(SphereIndex, u32)>,
-        params: impl Fn(SphereIndex, u32) -> PairParams,
+        params: impl Fn(SphereIndex, u32) -> PairParams + Sync,
     ) {
-        pairs.sort_unstable();
+        pairs.par_sort_unstable();
         pairs.dedup();
         let mut history = Vec::with_capacity(pairs.len());
         let mut old = 0;
@@ -51,7 +53,7 @@ impl ContactList {
                 History::default()
             });
         }
-        self.params = pairs.iter().map(|&(a, b)| params(a, b)).collect();
+        self.params = pairs.par_iter().map(|&(a, b)| params(a, b)).collect();
         self.history = history;
         self.pairs = pairs;
     }

@@ -6,5 +6,6 @@ pub mod incidence;
 pub mod kernel;
 pub mod law;
 mod list;
+pub mod partition;
 
 pub use list::ContactList;

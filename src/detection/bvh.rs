@@ -9,15 +9,25 @@ use crate::math::{to_glam, Vec3};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
 
+/// A tree is refitted to the moved spheres at most this many times in a row before it is
+/// built again (refitting keeps its shape, which loosens as the spheres mix).
+const REFITS_PER_BUILD: u32 = 8;
+
 /// parry BVH search.
 #[derive(Default)]
 pub struct BvhSearch {
     workspace: BvhWorkspace,
+    /// The spheres' tree of the last search.
+    tree: Option<Bvh>,
+    /// Refits since the tree was built.
+    refits: u32,
 }
 
 impl BvhSearch {
     /// The candidates at the current positions: trees of bounds inflated by half the skin
-    /// propose, the gap decides.
+    /// propose, the gap decides. The spheres' tree of the last search is refitted when the
+    /// spheres are the same (parry's binned build was most of a rebuild's time); the gap
+    /// decides, so the tree's shape never changes the candidates.
     pub fn find(
         &mut self,
         spheres: &SphereSet,
@@ -33,7 +43,23 @@ impl BvhSearch {
             .map(|(x, &r)| inflated(x, x, r + half_skin))
             .collect();
         let mut out = Candidates::default();
-        let tree = Bvh::from_leaves(BvhBuildStrategy::Binned, &bounds);
+        let tree = match self.tree.take() {
+            Some(mut tree)
+                if tree.leaf_count() as usize == bounds.len() && self.refits < REFITS_PER_BUILD =>
+            {
+                for (i, b) in bounds.iter().enumerate() {
+                    tree.insert_or_update_partially(*b, i as u32, 0.0);
+                }
+                tree.refit(&mut self.workspace);
+                self.refits += 1;
+                tree
+            }
+            _ => {
+                self.refits = 0;
+                Bvh::from_leaves(BvhBuildStrategy::Binned, &bounds)
+            }
+        };
+        let tree = self.tree.insert(tree);
         tree.traverse_bvtt_single_tree::<false>(&mut self.workspace, &mut |a, b| {
             if near_pair(spheres, a as usize, b as usize, skin) {
                 out.sphere_pairs.push((a.min(b), a.max(b)));

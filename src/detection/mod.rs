@@ -25,8 +25,8 @@ pub struct Candidates {
 
 /// The search that proposes candidate pairs.
 pub enum Search {
-    /// parry's BVH.
-    Bvh(BvhSearch),
+    /// parry's BVH (boxed: it keeps its tree between rebuilds).
+    Bvh(Box<BvhSearch>),
     /// slitflow's cell grid.
     Grid(GridSearch),
 }

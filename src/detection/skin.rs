@@ -3,6 +3,7 @@
 use crate::body::SphereSet;
 use crate::geometry::Wall;
 use crate::math::Vec3;
+use crate::parallel::piece;
 use rayon::prelude::*;
 
 /// Positions and walls at the last rebuild, and the skin, m.
@@ -53,12 +54,16 @@ impl SkinTracker {
             return true;
         }
         let limit = 0.25 * self.skin * self.skin;
+        let span = piece(spheres.len());
         spheres
             .position
-            .par_iter()
-            .with_min_len(4096)
-            .zip(&self.reference)
-            .any(|(x, x0)| (x - x0).norm_squared() > limit)
+            .par_chunks(span)
+            .zip(self.reference.par_chunks(span))
+            .any(|(x, x0)| {
+                x.iter()
+                    .zip(x0)
+                    .any(|(x, x0)| (x - x0).norm_squared() > limit)
+            })
     }
 
     /// Records a rebuild at the current positions and time `t`.

@@ -4,7 +4,7 @@
 use super::rotation::free_rotation;
 use crate::body::BodySet;
 use crate::math::Vec3;
-use crate::parallel::CHUNK;
+use crate::parallel::piece;
 use rayon::prelude::*;
 
 /// Advances every body by `dt` s under its accumulated force and torque and `gravity`
@@ -31,32 +31,33 @@ pub fn integrate(
         torque,
         frozen,
     } = bodies;
+    let span = piece(position.len());
     (
-        position.par_chunks_mut(CHUNK),
-        velocity.par_chunks_mut(CHUNK),
-        orientation.par_chunks_mut(CHUNK),
-        angular_momentum.par_chunks_mut(CHUNK),
-        angular_velocity.par_chunks_mut(CHUNK),
+        position.par_chunks_mut(span),
+        velocity.par_chunks_mut(span),
+        orientation.par_chunks_mut(span),
+        angular_momentum.par_chunks_mut(span),
+        angular_velocity.par_chunks_mut(span),
     )
         .into_par_iter()
         .enumerate()
         .filter_map(|(c, (x, v, q, l, w))| {
             let mut first_bad = None;
             for j in 0..x.len() {
-                let i = c * CHUNK + j;
+                let i = c * span + j;
                 if frozen[i] {
                     continue;
                 }
-                v[j] += (force[i] / mass[i] + gravity) * dt;
+                v[j] += (force[i] * mass[i].recip() + gravity) * dt;
                 x[j] += v[j] * dt;
                 l[j] += torque[i] * dt;
                 w[j] = free_rotation(&mut q[j], &l[j], &inertia[i], symmetry_axis[i], dt);
                 if first_bad.is_none() {
-                    let speed = v[j].norm();
-                    if !(x[j].sum() + speed + w[j].sum()).is_finite() {
+                    let speed2 = v[j].norm_squared();
+                    if !(x[j].sum() + speed2 + w[j].sum()).is_finite() {
                         first_bad = Some((i, f64::NAN));
-                    } else if speed > max_speed {
-                        first_bad = Some((i, speed));
+                    } else if speed2 > max_speed * max_speed {
+                        first_bad = Some((i, speed2.sqrt()));
                     }
                 }
             }

@@ -23,7 +23,7 @@ pub fn free_rotation(
 ) -> Vec3 {
     let axial = inertia[axis];
     let transverse = 0.5 * (inertia.sum() - axial);
-    let precession = momentum / transverse;
+    let precession = momentum * transverse.recip();
     if precession != Vec3::zeros() {
         *orientation = turn(&(precession * dt)) * *orientation;
     }
@@ -48,8 +48,8 @@ fn turn(angle: &Vec3) -> Quat {
     let half = angle * 0.5;
     let a2 = half.norm_squared();
     if a2 < 1e-6 {
-        let w = 1.0 - a2 / 2.0 + a2 * a2 / 24.0;
-        let s = 1.0 - a2 / 6.0 + a2 * a2 / 120.0;
+        let w = 1.0 - a2 * 0.5 + a2 * a2 * (1.0 / 24.0);
+        let s = 1.0 - a2 * (1.0 / 6.0) + a2 * a2 * (1.0 / 120.0);
         Quat::new_unchecked(nalgebra::Quaternion::new(
             w,
             s * half.x,

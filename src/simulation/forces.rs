@@ -1,21 +1,24 @@
 //! Stage 2: contact forces and torques on every body, and the contact energy terms.
 //!
-//! On one thread every contact force goes straight onto its bodies. On more, every candidate
-//! pair writes its force into a buffer beside it (pairs cut into fixed chunks), then every
-//! body gathers the forces of its pairs ([`Incidence`]). Both add, for every body, its
-//! sphere-sphere pairs in pair order and then its sphere-wall pairs, and the energy totals
-//! chunk by chunk in chunk order: any number of threads gives the same bits.
+//! The pass is cut among the threads by a [`Partition`]: each thread evaluates its pieces of
+//! the two candidate lists in pair order and adds every force straight onto the bodies only
+//! its pairs touch; the few bodies touched from two pieces sum their pairs' stored forces
+//! afterwards ([`Incidence`]). Every body adds its sphere-sphere pairs in pair order, then
+//! its sphere-wall pairs, and the energy totals are added chunk by chunk in chunk order (the
+//! pieces start at whole chunks): any number of threads, and any cut, gives the same bits.
+//! On one thread it is one piece and nothing is shared.
 
 use super::Simulation;
 use crate::body::BodySet;
 use crate::contact::incidence::Incidence;
 use crate::contact::kernel::{sphere_sphere, ContactGeometry};
 use crate::contact::law::{evaluate, tangential::History, PairParams};
-use crate::contact::ContactList;
+use crate::contact::partition::{Partition, Piece};
 use crate::energy::StepEnergy;
 use crate::math::Vec3;
 use crate::parallel::{add_in_order, CHUNK};
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// The force of one candidate pair this step (zero when it does not touch).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -117,17 +120,18 @@ where
             v_rel -= self.motion.at(self.body(b), &g.point);
         }
         let f = evaluate(params, &g, &v_rel, self.dt, history);
-        *totals += Totals {
-            elastic: f.elastic_energy,
-            damping: f.damping_loss,
-            friction: f.friction_loss,
-            contacts: 1,
-            deepest: Deepest {
-                ratio: g.overlap / (self.smaller_radius)(a, b),
+        totals.elastic += f.elastic_energy;
+        totals.damping += f.damping_loss;
+        totals.friction += f.friction_loss;
+        totals.contacts += 1;
+        let radius = (self.smaller_radius)(a, b);
+        if g.overlap > totals.deepest.ratio * radius {
+            totals.deepest = Deepest {
+                ratio: g.overlap / radius,
                 pair: (a, b),
                 wall: !self.with_partner,
-            },
-        };
+            };
+        }
         Some(PairForce {
             force: f.force,
             point: g.point,
@@ -146,6 +150,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         sphere_contacts,
         wall_contacts,
         incidence,
+        partition,
         pair_forces,
         wall_forces,
         dt,
@@ -187,30 +192,55 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         motion,
         dt,
     };
-    let (pp, pc) = if rayon::current_num_threads() == 1 {
-        force.iter_mut().for_each(|f| *f = Vec3::zeros());
-        torque.iter_mut().for_each(|t| *t = Vec3::zeros());
-        let mut apply = |b: usize, pf: &PairForce, sign: f64| {
-            let f = pf.force * sign;
-            force[b] += f;
-            torque[b] += (pf.point - motion.position[b]).cross(&f);
-        };
-        let pp = serial_pass(sphere_contacts, &pairs, &mut apply, None);
-        let pc = serial_pass(wall_contacts, &wall_pairs, &mut apply, Some(wall_forces));
-        (pp, pc)
-    } else {
-        let pp = parallel_pass(sphere_contacts, pair_forces, &pairs);
-        let pc = parallel_pass(wall_contacts, wall_forces, &wall_pairs);
-        gather(
-            force,
-            torque,
-            motion.position,
-            incidence,
-            pair_forces,
-            wall_forces,
-        );
-        (pp, pc)
-    };
+    if !partition.fits(force.len()) {
+        *partition = Partition::new(force.len(), &spheres.body, sphere_contacts, wall_contacts);
+    }
+    pair_forces.resize(sphere_contacts.len(), PairForce::default());
+    wall_forces.resize(wall_contacts.len(), PairForce::default());
+    let partition = &*partition;
+    let pieces: Vec<Piece> = partition.pieces().collect();
+    let forces = cut(force, pieces.iter().map(|p| p.bodies.clone()));
+    let torques = cut(torque, pieces.iter().map(|p| p.bodies.clone()));
+    let sphere_ranges: Vec<Range<usize>> = pieces.iter().map(|p| p.sphere_pairs.clone()).collect();
+    let wall_ranges: Vec<Range<usize>> = pieces.iter().map(|p| p.wall_pairs.clone()).collect();
+    let sphere_parts = parts(&mut sphere_contacts.history, pair_forces, &sphere_ranges);
+    let wall_parts = parts(&mut wall_contacts.history, wall_forces, &wall_ranges);
+    let sphere_list = (&sphere_contacts.pairs[..], &sphere_contacts.params[..]);
+    let wall_list = (&wall_contacts.pairs[..], &wall_contacts.params[..]);
+    let partials: Vec<(Vec<Totals>, Vec<Totals>)> = pieces
+        .into_par_iter()
+        .zip(forces)
+        .zip(torques)
+        .zip(sphere_parts)
+        .zip(wall_parts)
+        .map(|((((piece, force), torque), sp), wp)| {
+            force.iter_mut().for_each(|f| *f = Vec3::zeros());
+            torque.iter_mut().for_each(|t| *t = Vec3::zeros());
+            let mut own = Own {
+                first: piece.bodies.start,
+                force,
+                torque,
+                position: motion.position,
+                shared: partition.shared(),
+            };
+            (
+                piece_pass(sphere_list, sp, &pairs, &mut own),
+                piece_pass(wall_list, wp, &wall_pairs, &mut own),
+            )
+        })
+        .collect();
+    gather_shared(
+        force,
+        torque,
+        motion.position,
+        incidence,
+        partition,
+        pair_forces,
+        wall_forces,
+    );
+    let (spheres_totals, walls_totals): (Vec<_>, Vec<_>) = partials.into_iter().unzip();
+    let pp = add_in_order(spheres_totals.into_iter().flatten());
+    let pc = add_in_order(walls_totals.into_iter().flatten());
     let deepest = if pc.deepest.ratio > pp.deepest.ratio {
         pc.deepest
     } else {
@@ -227,72 +257,108 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
     (energy, deepest)
 }
 
-/// One thread: evaluates every candidate of `list` and applies each force at once with
-/// `apply(body, force, sign)`; keeps every pair's force in `store` when given (the wall
-/// loads are read from it).
-fn serial_pass<G, R>(
-    list: &mut ContactList,
+/// The bodies one piece adds forces to directly: those of its range that no other piece's
+/// pairs touch.
+struct Own<'a> {
+    /// The first body of the piece.
+    first: usize,
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    position: &'a [Vec3],
+    /// Which bodies are shared ([`Partition::shared`]).
+    shared: Option<&'a [bool]>,
+}
+
+impl Own<'_> {
+    /// True when body `b` is shared between pieces.
+    #[inline]
+    fn is_shared(&self, b: usize) -> bool {
+        self.shared.is_some_and(|s| s[b])
+    }
+
+    /// Adds `sign` times the force of `pf` to body `b` and its torque about the centre of
+    /// mass, when `b` is the piece's own.
+    #[inline]
+    fn apply(&mut self, b: usize, pf: &PairForce, sign: f64) {
+        if self.is_shared(b) {
+            return;
+        }
+        let f = pf.force * sign;
+        self.force[b - self.first] += f;
+        self.torque[b - self.first] += (pf.point - self.position[b]).cross(&f);
+    }
+}
+
+/// Evaluates the candidates `range` of a list (`pairs` and their `params`; `history` and
+/// `out` the range's own) in pair order, adds each force onto the piece's own bodies and
+/// keeps it in `out` where a shared body or the wall loads will read it. Returns the energy
+/// terms chunk by chunk (the range starts at a whole chunk).
+fn piece_pass<G, R>(
+    (pairs, params): (&[(u32, u32)], &[PairParams]),
+    (history, out, range): Part,
     pass: &Pass<G, R>,
-    apply: &mut impl FnMut(usize, &PairForce, f64),
-    mut store: Option<&mut Vec<PairForce>>,
-) -> Totals
+    own: &mut Own,
+) -> Vec<Totals>
 where
     G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
     R: Fn(u32, u32) -> f64 + Sync,
 {
-    if let Some(out) = store.as_deref_mut() {
-        out.resize(list.len(), PairForce::default());
-    }
-    let mut chunks = Vec::with_capacity(list.len().div_ceil(CHUNK));
-    for (c, history) in list.history.chunks_mut(CHUNK).enumerate() {
+    let mut chunks = Vec::with_capacity(range.len().div_ceil(CHUNK));
+    for (c, (history, out)) in history
+        .chunks_mut(CHUNK)
+        .zip(out.chunks_mut(CHUNK))
+        .enumerate()
+    {
         let mut chunk = Totals::default();
-        for (j, h) in history.iter_mut().enumerate() {
-            let k = c * CHUNK + j;
-            let pair = list.pairs[k];
-            let force = pass.pair_force(pair, &list.params[k], h, &mut chunk);
+        for (j, (h, o)) in history.iter_mut().zip(out).enumerate() {
+            let k = range.start + c * CHUNK + j;
+            let pair = pairs[k];
+            let force = pass.pair_force(pair, &params[k], h, &mut chunk);
+            let a = pass.body(pair.0);
+            // The partner: another body, or none for a wall (whose index is not a sphere's).
+            let b = pass.with_partner.then(|| pass.body(pair.1));
             if let Some(pf) = &force {
-                apply(pass.body(pair.0), pf, 1.0);
-                if pass.with_partner {
-                    apply(pass.body(pair.1), pf, -1.0);
+                own.apply(a, pf, 1.0);
+                if let Some(b) = b {
+                    own.apply(b, pf, -1.0);
                 }
             }
-            if let Some(out) = store.as_deref_mut() {
-                out[k] = force.unwrap_or_default();
+            if b.is_none_or(|b| own.is_shared(a) || own.is_shared(b)) {
+                *o = force.unwrap_or_default();
             }
         }
         chunks.push(chunk);
     }
-    add_in_order(chunks)
+    chunks
 }
 
-/// Many threads: evaluates every candidate of `list` into `out` (zero when not touching).
-fn parallel_pass<G, R>(
-    list: &mut ContactList,
-    out: &mut Vec<PairForce>,
-    pass: &Pass<G, R>,
-) -> Totals
-where
-    G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
-    R: Fn(u32, u32) -> f64 + Sync,
-{
-    out.resize(list.len(), PairForce::default());
-    let (pairs, params) = (&list.pairs, &list.params);
-    let partials = out
-        .par_chunks_mut(CHUNK)
-        .zip(list.history.par_chunks_mut(CHUNK))
-        .enumerate()
-        .map(|(c, (out, history))| {
-            let mut chunk = Totals::default();
-            for (j, (o, h)) in out.iter_mut().zip(history).enumerate() {
-                let k = c * CHUNK + j;
-                *o = pass
-                    .pair_force(pairs[k], &params[k], h, &mut chunk)
-                    .unwrap_or_default();
-            }
-            chunk
-        })
-        .collect::<Vec<Totals>>();
-    add_in_order(partials)
+/// One piece's part of a candidate list: its histories, its stored forces, its pairs.
+type Part<'a> = (&'a mut [History], &'a mut [PairForce], Range<usize>);
+
+/// The parts of a candidate list (histories `history`, stored forces `out`) of the pieces'
+/// pair `ranges`.
+fn parts<'a>(
+    history: &'a mut [History],
+    out: &'a mut [PairForce],
+    ranges: &[Range<usize>],
+) -> Vec<Part<'a>> {
+    cut(history, ranges.iter().cloned())
+        .into_iter()
+        .zip(cut(out, ranges.iter().cloned()))
+        .zip(ranges.iter().cloned())
+        .map(|((h, o), r)| (h, o, r))
+        .collect()
+}
+
+/// Cuts `items` into the consecutive `ranges` (which start at 0 and cover it).
+fn cut<T>(mut items: &mut [T], ranges: impl Iterator<Item = Range<usize>>) -> Vec<&mut [T]> {
+    let mut parts = Vec::new();
+    for r in ranges {
+        let (head, tail) = std::mem::take(&mut items).split_at_mut(r.len());
+        parts.push(head);
+        items = tail;
+    }
+    parts
 }
 
 /// The force the spheres exert on each wall of `walls` this step, N (minus the sum of the
@@ -307,33 +373,30 @@ pub(super) fn wall_loads(sim: &Simulation, walls: &[usize]) -> Vec<Vec3> {
     loads
 }
 
-/// Sets every body's force and torque (about its centre of mass) to the sum of its pairs'.
-fn gather(
+/// Sets the force and torque (about its centre of mass) of every shared body to the sum of
+/// its pairs' stored forces, sphere pairs then wall pairs, each in pair order.
+fn gather_shared(
     force: &mut [Vec3],
     torque: &mut [Vec3],
     position: &[Vec3],
     incidence: &Incidence,
+    partition: &Partition,
     pairs: &[PairForce],
     walls: &[PairForce],
 ) {
-    force
-        .par_iter_mut()
-        .zip(torque.par_iter_mut())
-        .with_min_len(1024)
-        .enumerate()
-        .for_each(|(b, (f, t))| {
-            let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
-            for i in incidence.of(b) {
-                let p = if i.wall {
-                    &walls[i.pair]
-                } else {
-                    &pairs[i.pair]
-                };
-                let pf = if i.second { -p.force } else { p.force };
-                fs += pf;
-                ts += (p.point - position[b]).cross(&pf);
-            }
-            *f = fs;
-            *t = ts;
-        });
+    for &b in partition.shared_bodies() {
+        let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
+        for i in incidence.of(b) {
+            let p = if i.wall {
+                &walls[i.pair]
+            } else {
+                &pairs[i.pair]
+            };
+            let pf = if i.second { -p.force } else { p.force };
+            fs += pf;
+            ts += (p.point - position[b]).cross(&pf);
+        }
+        force[b] = fs;
+        torque[b] = ts;
+    }
 }

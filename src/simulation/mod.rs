@@ -12,8 +12,9 @@ pub use state::SimState;
 use crate::assembly;
 use crate::body::{BodySet, BodyTemplate, SphereSet};
 use crate::contact::incidence::Incidence;
+use crate::contact::partition::Partition;
 use crate::contact::ContactList;
-use crate::detection::{BvhSearch, Detector, GridSearch, Search, SkinTracker};
+use crate::detection::{Detector, GridSearch, Search, SkinTracker};
 use crate::energy::{EnergyLedger, StepEnergy};
 use crate::engine::core;
 use crate::engine::rapier::RapierModel;
@@ -79,6 +80,7 @@ pub struct Simulation {
     /// Wall-clock time per stage so far.
     pub times: StageTimes,
     incidence: Incidence,
+    partition: Partition,
     pair_forces: Vec<PairForce>,
     wall_forces: Vec<PairForce>,
     detector: Detector,
@@ -113,7 +115,7 @@ impl Simulation {
             EngineKind::Rapier => {
                 let model = RapierModel::build(&templates, &walls);
                 let state = model.flat_state(&templates);
-                (Some(model), state, Search::Bvh(BvhSearch::default()))
+                (Some(model), state, Search::Bvh(Box::default()))
             }
             EngineKind::Core => (
                 None,
@@ -150,6 +152,7 @@ impl Simulation {
             step: 0,
             times: StageTimes::default(),
             incidence: Incidence::default(),
+            partition: Partition::default(),
             pair_forces: Vec::new(),
             wall_forces: Vec::new(),
             detector: Detector {
@@ -199,6 +202,18 @@ impl Simulation {
     pub fn wall_loads(&mut self, walls: &[usize]) -> Vec<Vec3> {
         self.evaluate();
         forces::wall_loads(self, walls)
+    }
+
+    /// Indexes the candidate lists after they changed: which pairs act on each body, and
+    /// the cut among threads (made again at the next force pass).
+    fn index_contacts(&mut self) {
+        self.incidence.rebuild(
+            self.bodies.len(),
+            &self.spheres,
+            &self.sphere_contacts.pairs,
+            &self.wall_contacts.pairs,
+        );
+        self.partition = Partition::default();
     }
 
     /// Brings the Rapier bodies up to date with the flat state and returns them (`None` on

@@ -56,11 +56,6 @@ impl Simulation {
         self.ledger = state.ledger;
         self.step = state.step;
         self.evaluated = None;
-        self.incidence.rebuild(
-            self.bodies.len(),
-            &self.spheres,
-            &self.sphere_contacts.pairs,
-            &self.wall_contacts.pairs,
-        );
+        self.index_contacts();
     }
 }

@@ -16,7 +16,9 @@ use crate::contact::law::{PairParams, Partner, Side};
 use crate::dynamics::integrate;
 use crate::energy::EnergySample;
 use crate::error::Error;
+use crate::parallel::piece;
 use crate::scenario::EscapePolicy;
+use rayon::prelude::*;
 use std::time::Instant;
 
 impl Simulation {
@@ -123,8 +125,18 @@ impl Simulation {
     /// frozen where it is, its kinetic energy booked as escaped, and reported on stderr.
     fn check_domain(&mut self) -> Result<(), Error> {
         let d = self.domain;
-        let outside: Vec<usize> = (0..self.bodies.len())
-            .filter(|&i| !self.bodies.frozen[i] && !d.contains(&self.bodies.position[i]))
+        let (position, frozen) = (&self.bodies.position, &self.bodies.frozen);
+        let span = piece(position.len());
+        let outside: Vec<usize> = position
+            .par_chunks(span)
+            .enumerate()
+            .flat_map_iter(|(c, x)| {
+                x.iter()
+                    .enumerate()
+                    .map(move |(j, x)| (c * span + j, x))
+                    .filter(|&(i, x)| !frozen[i] && !d.contains(x))
+                    .map(|(i, _)| i)
+            })
             .collect();
         for i in outside {
             let p = self.bodies.position[i];
@@ -206,11 +218,6 @@ impl Simulation {
             let wall = &walls[w as usize];
             mix(s, &wall.partner(), wall.material)
         });
-        self.incidence.rebuild(
-            self.bodies.len(),
-            &self.spheres,
-            &self.sphere_contacts.pairs,
-            &self.wall_contacts.pairs,
-        );
+        self.index_contacts();
     }
 }

@@ -16,7 +16,7 @@ pub fn sphere_sphere(xa: &Vec3, ra: f64, xb: &Vec3, rb: f64) -> Option<ContactGe
     }
     let dist = dist2.sqrt();
     Some(ContactGeometry {
-        normal: d / dist,
+        normal: d * dist.recip(),
         overlap: reach - dist,
         point: xb + d * (rb / reach),
     })

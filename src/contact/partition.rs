@@ -1,0 +1,193 @@
+//! How the force pass is cut among threads: the bodies into one contiguous piece per thread,
+//! balanced by the work of their pairs and of their integration (so it is not quite the even
+//! cut of [`crate::parallel::piece`] that the other passes use), each candidate list at the
+//! whole chunk below where the bodies are cut. A thread evaluates its pieces of the two lists
+//! in pair order and adds each force straight onto the bodies that only its pairs touch; a
+//! body touched by pairs of two pieces is *shared* and sums its pairs' stored forces
+//! afterwards, in pair order. Either way every body adds its sphere pairs in pair order, then
+//! its wall pairs: one thread or many, and any cut, give the same bits. On one thread nothing
+//! is shared.
+
+use super::ContactList;
+use crate::math::Vec3;
+use crate::parallel::CHUNK;
+
+/// The work of integrating a body, in units of the work of a candidate pair that does not
+/// touch (measured on the common benchmark).
+const BODY_WORK: f64 = 0.7;
+/// The work of a touching pair (one that kept a tangential force), same units.
+const TOUCHING_WORK: f64 = 3.0;
+use std::ops::Range;
+
+/// The cut of one step's force pass among the threads of the pool.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Partition {
+    /// Threads it was cut for.
+    threads: usize,
+    /// First body of each piece, and the number of bodies at the end.
+    bodies: Vec<usize>,
+    /// First sphere-sphere pair of each piece, and the number of pairs at the end.
+    sphere_pairs: Vec<usize>,
+    /// First sphere-wall pair of each piece, and the number of pairs at the end.
+    wall_pairs: Vec<usize>,
+    /// Per body: touched by the pairs of more than one piece.
+    shared: Vec<bool>,
+    /// The shared bodies, ascending.
+    shared_bodies: Vec<usize>,
+}
+
+/// The pairs and bodies of one piece.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Piece {
+    /// Its bodies.
+    pub bodies: Range<usize>,
+    /// Its sphere-sphere pairs.
+    pub sphere_pairs: Range<usize>,
+    /// Its sphere-wall pairs.
+    pub wall_pairs: Range<usize>,
+}
+
+impl Partition {
+    /// Cuts `bodies` bodies and the candidate lists (pairs of spheres owned by `owner`)
+    /// among the threads of the current pool.
+    pub fn new(
+        bodies: usize,
+        owner: &[u32],
+        sphere_list: &ContactList,
+        wall_list: &ContactList,
+    ) -> Self {
+        let (sphere_pairs, wall_pairs) = (&sphere_list.pairs[..], &wall_list.pairs[..]);
+        let body = |s: u32| owner[s as usize] as usize;
+        let pieces = rayon::current_num_threads().min(bodies).max(1);
+        let mut work = vec![BODY_WORK; bodies];
+        for list in [sphere_list, wall_list] {
+            for (&(s, _), h) in list.pairs.iter().zip(&list.history) {
+                let touching = h.force != Vec3::zeros();
+                work[body(s)] += if touching { TOUCHING_WORK } else { 1.0 };
+            }
+        }
+        let total: f64 = work.iter().sum();
+        let mut body_cuts = vec![0];
+        let mut done = 0.0;
+        for (b, w) in work.iter().enumerate() {
+            if done >= total * body_cuts.len() as f64 / pieces as f64 && body_cuts.len() < pieces {
+                body_cuts.push(b);
+            }
+            done += w;
+        }
+        body_cuts.push(bodies);
+        let pieces = body_cuts.len() - 1;
+        let cut = |pairs: &[(u32, u32)]| -> Vec<usize> {
+            let mut cuts: Vec<usize> = body_cuts[..pieces]
+                .iter()
+                .map(|&b| pairs.partition_point(|p| body(p.0) < b) / CHUNK * CHUNK)
+                .collect();
+            cuts[0] = 0;
+            cuts.push(pairs.len());
+            cuts
+        };
+        let (sphere_cuts, wall_cuts) = (cut(sphere_pairs), cut(wall_pairs));
+        let mut shared = vec![false; bodies];
+        let mut mark = |pairs: &[(u32, u32)], cuts: &[usize], both: bool| {
+            for t in 0..pieces {
+                let own = body_cuts[t]..body_cuts[t + 1];
+                for &(a, b) in &pairs[cuts[t]..cuts[t + 1]] {
+                    for x in [Some(body(a)), both.then(|| body(b))].into_iter().flatten() {
+                        if !own.contains(&x) {
+                            shared[x] = true;
+                        }
+                    }
+                }
+            }
+        };
+        mark(sphere_pairs, &sphere_cuts, true);
+        mark(wall_pairs, &wall_cuts, false);
+        Self {
+            threads: rayon::current_num_threads(),
+            bodies: body_cuts,
+            sphere_pairs: sphere_cuts,
+            wall_pairs: wall_cuts,
+            shared_bodies: (0..bodies).filter(|&b| shared[b]).collect(),
+            shared,
+        }
+    }
+
+    /// True when it was cut for the current pool and `bodies` bodies.
+    pub fn fits(&self, bodies: usize) -> bool {
+        self.threads == rayon::current_num_threads() && self.shared.len() == bodies
+    }
+
+    /// The pieces, in order.
+    pub fn pieces(&self) -> impl Iterator<Item = Piece> + '_ {
+        (0..self.bodies.len() - 1).map(|t| Piece {
+            bodies: self.bodies[t]..self.bodies[t + 1],
+            sphere_pairs: self.sphere_pairs[t]..self.sphere_pairs[t + 1],
+            wall_pairs: self.wall_pairs[t]..self.wall_pairs[t + 1],
+        })
+    }
+
+    /// Per body, true when it is shared between pieces; `None` when no body is (one thread).
+    pub fn shared(&self) -> Option<&[bool]> {
+        (!self.shared_bodies.is_empty()).then_some(&self.shared[..])
+    }
+
+    /// The shared bodies, ascending.
+    pub fn shared_bodies(&self) -> &[usize] {
+        &self.shared_bodies
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::law::PairParams;
+
+    /// A candidate list of `pairs`, none touching.
+    fn list(pairs: Vec<(u32, u32)>) -> ContactList {
+        let mut l = ContactList::default();
+        l.replace(pairs, |_, _| PairParams::default());
+        l
+    }
+
+    #[test]
+    fn one_thread_shares_nothing() {
+        let owner: Vec<u32> = (0..10).collect();
+        let (pairs, walls) = (list(vec![(0, 9), (1, 2), (3, 8)]), list(vec![(4, 0)]));
+        let p = crate::parallel::with_threads(1, || Partition::new(10, &owner, &pairs, &walls))
+            .unwrap();
+        assert!(p.shared_bodies().is_empty());
+        let pieces: Vec<Piece> = p.pieces().collect();
+        assert_eq!(
+            pieces,
+            vec![Piece {
+                bodies: 0..10,
+                sphere_pairs: 0..3,
+                wall_pairs: 0..1
+            }]
+        );
+    }
+
+    #[test]
+    fn two_threads_share_the_bodies_touched_across_the_cut() {
+        let owner: Vec<u32> = (0..600).collect();
+        let chain = list((0..599).map(|i| (i, i + 1)).collect());
+        let walls = list(vec![(0, 0), (100, 0), (511, 0), (513, 0)]);
+        let p = crate::parallel::with_threads(2, || Partition::new(600, &owner, &chain, &walls))
+            .unwrap();
+        let pieces: Vec<Piece> = p.pieces().collect();
+        // Each body integrates (0.7) and owns one pair (1), bodies 0 and 100 also a wall
+        // pair: of the work of 1023, half (511.5) is done by body 300 (512; 510.3 by 299);
+        // the chain is cut at the whole chunk below, 256.
+        assert_eq!(pieces[0].bodies, 0..300);
+        assert_eq!(pieces[1].bodies, 300..600);
+        assert_eq!(pieces[0].sphere_pairs, 0..256);
+        assert_eq!(pieces[1].sphere_pairs, 256..599);
+        // The wall list is shorter than a chunk: all of it goes to the last piece, so bodies
+        // 0 and 100 of the first are shared, and so are 256..300, whose pairs the second
+        // piece has.
+        assert_eq!(pieces[1].wall_pairs, 0..4);
+        let mut shared = vec![0, 100];
+        shared.extend(256..300);
+        assert_eq!(p.shared_bodies(), &shared[..]);
+    }
+}
