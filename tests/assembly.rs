@@ -66,6 +66,13 @@ fn poured_tank_has_the_count_the_mass_and_no_overlap() {
             "body {i} in the tank"
         );
     }
+    // Numbered along a space-filling curve: consecutive bodies are neighbours, mostly.
+    let steps: f64 = bodies
+        .windows(2)
+        .map(|w| (w[1].position - w[0].position).norm())
+        .sum();
+    let mean_step = steps / (bodies.len() - 1) as f64;
+    assert!(mean_step < 0.06, "{mean_step} m from one body to the next");
     let mut order: Vec<usize> = (0..bodies.len()).collect();
     order.sort_by(|&i, &j| bodies[i].position.x.total_cmp(&bodies[j].position.x));
     for (k, &i) in order.iter().enumerate() {

@@ -7,6 +7,7 @@ use super::lattice::random_rotation;
 use super::size_distribution::PowerLaw;
 use crate::body::{BodyTemplate, ClumpGeometry};
 use crate::flume::Flume;
+use crate::geometry::sort_along_curve;
 use crate::material::MaterialId;
 use crate::math::{Quat, Vec3};
 use crate::scenario::AssemblySpec;
@@ -53,8 +54,9 @@ pub fn tank_volume(flume: &Flume) -> f64 {
     flume.spec.tank.length * flume.modelled_width() * flume.spec.tank.height
 }
 
-/// The spheres of `spec`, placed without overlaps in the tank of `flume`, largest first.
-/// Fails when a sphere finds no free place.
+/// The spheres of `spec`, placed without overlaps in the tank of `flume`, largest first, then
+/// numbered along a space-filling curve (placed at random, in placing order neighbours would
+/// be anywhere in memory). Fails when a sphere finds no free place.
 pub fn pour(
     flume: &Flume,
     spec: &AssemblySpec,
@@ -110,6 +112,7 @@ pub fn pour(
         grid.entry((c.x, c.y, c.z)).or_default().push(i);
         placed.push((p, r));
     }
+    sort_along_curve(&mut placed, |&(p, _)| p);
     Ok(placed
         .into_iter()
         .map(|(p, r)| BodyTemplate {

@@ -6,8 +6,10 @@ use super::{near_pair, near_wall, plane_pairs, Candidates};
 use crate::body::SphereSet;
 use crate::geometry::Wall;
 use crate::math::{to_glam, Vec3};
+use crate::parallel::piece;
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
+use rayon::prelude::*;
 
 /// A tree is refitted to the moved spheres at most this many times in a row before it is
 /// built again (refitting keeps its shape, which loosens as the spheres mix).
@@ -21,13 +23,49 @@ pub struct BvhSearch {
     tree: Option<Bvh>,
     /// Refits since the tree was built.
     refits: u32,
+    /// The bounded walls' tree of the last search.
+    walls: Option<WallTree>,
+}
+
+/// A tree of the bounded walls present, inflated by half the skin. Walls do not move: the
+/// tree is built again only when one has gone (the flume's thousands of roughness spheres
+/// were built into a tree at every rebuild).
+struct WallTree {
+    /// Which walls were present, and the half skin (m), when it was built.
+    built_for: (Vec<bool>, f64),
+    /// The wall of each leaf.
+    wall: Vec<u32>,
+    tree: Bvh,
+}
+
+impl WallTree {
+    /// The tree of the bounded `walls` that are `present`, inflated by `half_skin` (m).
+    fn new(walls: &[Wall], present: &[bool], half_skin: f64) -> Self {
+        let (wall, leaves): (Vec<u32>, Vec<Aabb>) = walls
+            .iter()
+            .enumerate()
+            .filter(|(w, _)| present[*w])
+            .filter_map(|(w, wall)| {
+                wall.bounds()
+                    .map(|(lo, hi)| (w as u32, inflated(&lo, &hi, half_skin)))
+            })
+            .unzip();
+        Self {
+            built_for: (present.to_vec(), half_skin),
+            wall,
+            // Leaves numbered 0.. (parry's `from_iter` assumes so for trees of one or two).
+            tree: Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves),
+        }
+    }
 }
 
 impl BvhSearch {
     /// The candidates at the current positions: trees of bounds inflated by half the skin
     /// propose, the gap decides. The spheres' tree of the last search is refitted when the
-    /// spheres are the same (parry's binned build was most of a rebuild's time); the gap
-    /// decides, so the tree's shape never changes the candidates.
+    /// spheres are the same (parry's binned build was most of a rebuild's time), the walls'
+    /// is kept while the same walls are present; the gap decides, so the trees' shapes never
+    /// change the candidates. The spheres are put to the walls' tree on all threads, each
+    /// thread's pairs in sphere order.
     pub fn find(
         &mut self,
         spheres: &SphereSet,
@@ -38,7 +76,7 @@ impl BvhSearch {
         let half_skin = 0.5 * skin;
         let bounds: Vec<Aabb> = spheres
             .position
-            .iter()
+            .par_iter()
             .zip(&spheres.radius)
             .map(|(x, &r)| inflated(x, x, r + half_skin))
             .collect();
@@ -67,28 +105,33 @@ impl BvhSearch {
         });
 
         plane_pairs(spheres, walls, present, skin, &mut out.wall_pairs);
-        let bounded: Vec<(u32, Aabb)> = walls
-            .iter()
-            .enumerate()
-            .filter(|(w, _)| present[*w])
-            .filter_map(|(w, wall)| {
-                wall.bounds()
-                    .map(|(lo, hi)| (w as u32, inflated(&lo, &hi, half_skin)))
-            })
-            .collect();
-        if !bounded.is_empty() {
-            // Leaves numbered 0.. (parry's `from_iter` assumes so for trees of one or two).
-            let leaves: Vec<Aabb> = bounded.iter().map(|(_, b)| *b).collect();
-            let wall_tree = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
-            for (s, b) in bounds.iter().enumerate() {
-                out.wall_pairs.extend(
-                    wall_tree
-                        .intersect_aabb(b)
-                        .map(|leaf| bounded[leaf as usize].0)
-                        .filter(|&w| near_wall(spheres, s, &walls[w as usize], skin))
-                        .map(|w| (s as u32, w)),
-                );
-            }
+        let built_for = (present.to_vec(), half_skin);
+        if self.walls.as_ref().is_none_or(|t| t.built_for != built_for) {
+            self.walls = Some(WallTree::new(walls, present, half_skin));
+        }
+        let wall_tree = self.walls.as_ref().expect("built above");
+        if !wall_tree.wall.is_empty() {
+            let span = piece(bounds.len());
+            let found: Vec<Vec<(u32, u32)>> = bounds
+                .par_chunks(span)
+                .enumerate()
+                .map(|(c, bounds)| {
+                    let mut pairs = Vec::new();
+                    for (j, b) in bounds.iter().enumerate() {
+                        let s = c * span + j;
+                        pairs.extend(
+                            wall_tree
+                                .tree
+                                .intersect_aabb(b)
+                                .map(|leaf| wall_tree.wall[leaf as usize])
+                                .filter(|&w| near_wall(spheres, s, &walls[w as usize], skin))
+                                .map(|w| (s as u32, w)),
+                        );
+                    }
+                    pairs
+                })
+                .collect();
+            out.wall_pairs.extend(found.into_iter().flatten());
         }
         out
     }

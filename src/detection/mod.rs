@@ -13,6 +13,7 @@ pub use skin::SkinTracker;
 
 use crate::body::SphereSet;
 use crate::geometry::Wall;
+use rayon::prelude::*;
 
 /// Candidate pairs found by one rebuild.
 #[derive(Debug, Clone, Default)]
@@ -67,7 +68,7 @@ pub fn near_wall(spheres: &SphereSet, s: usize, wall: &Wall, skin: f64) -> bool 
 }
 
 /// Every (sphere, plane) pair closer than `skin`, for the planes present: unbounded walls,
-/// tested against every sphere by both searches.
+/// tested against every sphere by both searches, on all threads, in sphere order.
 fn plane_pairs(
     spheres: &SphereSet,
     walls: &[Wall],
@@ -77,8 +78,9 @@ fn plane_pairs(
 ) {
     for (w, wall) in walls.iter().enumerate() {
         if present[w] && wall.bounds().is_none() {
-            out.extend(
+            out.par_extend(
                 (0..spheres.len())
+                    .into_par_iter()
                     .filter(|&s| near_wall(spheres, s, wall, skin))
                     .map(|s| (s as u32, w as u32)),
             );
