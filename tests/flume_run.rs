@@ -42,6 +42,34 @@ fn release(s: &Scenario, tank: Option<&Path>, out: Option<&Path>) -> slitflow::o
     run::run(&s, "quick", &options).unwrap().summary
 }
 
+/// The mass fraction upstream of the dam's face at the end of the run of `scenario` (summary
+/// `summary`, files in `out`), asserting that every such grain still moves faster than 0.1 m/s.
+fn moving_upstream_of_the_section(
+    scenario: &Scenario,
+    summary: &slitflow::output::Summary,
+    out: &Path,
+) -> f64 {
+    let flume = slitflow::flume::Flume::new(&scenario.flume_spec().unwrap());
+    let face = summary.flume.as_ref().unwrap().dam.as_ref().unwrap().face_s;
+    let text = std::fs::read_to_string(out.join("bodies.csv")).unwrap();
+    let mut rows = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (x, v, m) = (column("x_m"), column("vx_m_s"), column("mass_kg"));
+    let (mut upstream, mut total) = (0.0, 0.0);
+    for row in rows {
+        let f: Vec<f64> = row.split(',').map(|c| c.parse().unwrap()).collect();
+        let vec = |i: usize| slitflow::math::Vec3::new(f[i], f[i + 1], f[i + 2]);
+        total += f[m];
+        if flume.locate(&vec(x)).s < face {
+            let speed = vec(v).norm();
+            assert!(speed > 0.1, "body {} stopped upstream: {speed} m/s", f[0]);
+            upstream += f[m];
+        }
+    }
+    upstream / total
+}
+
 /// A folder of this test process.
 fn folder(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("slitflow-flume-{}-{name}", std::process::id()));
@@ -84,15 +112,13 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
     // Without a dam, on a smooth bed steeper than its friction angle (tan 10 deg), no grain
     // can stop above the measuring section. (Roughness spheres even of 1 mm radius hold a
     // 20 mm grain on 30 deg: the contact normal leans 35 deg from the bed's.)
-    let open = release(
-        &quick(&[
-            "flume.dam.built=false",
-            "flume.downstream.angle_deg=20.0",
-            "flume.roughness.flume_radius=0.0",
-        ]),
-        None,
-        None,
-    );
+    let open_scenario = quick(&[
+        "flume.dam.built=false",
+        "flume.downstream.angle_deg=20.0",
+        "flume.roughness.flume_radius=0.0",
+    ]);
+    let open_out = dir.join("open");
+    let open = release(&open_scenario, None, Some(&open_out));
     let out = dir.join("slits");
     let slits = release(
         &quick(&["flume.dam.b_over_dmax=3.0"]),
@@ -127,11 +153,17 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
         1.0,
         "a closed dam taller than the flow keeps all"
     );
-    assert_eq!(
-        t(&open).trapping_efficiency,
-        0.0,
-        "without a dam everything passes"
+    // The run ends at its duration, not at rest: a grain may still be on its way (since the
+    // tank is numbered along the curve, one thrown up at the slope break is in the air
+    // upstream of the section at the end). None has stopped there, and the upstream mass is
+    // that of the grains still moving.
+    let upstream = moving_upstream_of_the_section(&open_scenario, &open, &open_out);
+    assert!(
+        (t(&open).trapping_efficiency - upstream).abs() < 1e-12,
+        "without a dam every grain passes or is still moving: T {} against {upstream}",
+        t(&open).trapping_efficiency
     );
+    assert!(upstream < 0.01, "{upstream} of the mass upstream");
     let ts = t(&slits);
     assert!(
         ts.trapping_efficiency > 0.05 && ts.trapping_efficiency < 0.95,
