@@ -154,9 +154,9 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
         "a closed dam taller than the flow keeps all"
     );
     // The run ends at its duration, not at rest: a grain may still be on its way (since the
-    // tank is numbered along the curve, one thrown up at the slope break is in the air
-    // upstream of the section at the end). None has stopped there, and the upstream mass is
-    // that of the grains still moving.
+    // tank is numbered along the curve, one is in the air 0.7 m above the bed, upstream of
+    // the section, at the end; where it took off is not known). None has stopped there, and
+    // the upstream mass is that of the grains still moving.
     let upstream = moving_upstream_of_the_section(&open_scenario, &open, &open_out);
     assert!(
         (t(&open).trapping_efficiency - upstream).abs() < 1e-12,
