@@ -153,10 +153,12 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
         1.0,
         "a closed dam taller than the flow keeps all"
     );
-    // The run ends at its duration, not at rest: a grain may still be on its way (since the
+    // The run ends at its duration, not at rest: a grain may still be on its way. Since the
     // tank is numbered along the curve, one is in the air 0.7 m above the bed, upstream of
-    // the section, at the end; where it took off is not known). None has stopped there, and
-    // the upstream mass is that of the grains still moving.
+    // the section, at the end: at t = 0.74 s and 0.76 s, where the flow meets the plain, two
+    // fast grains struck it in turn and it flew back up the slope at 6.3 m/s (the energy
+    // came from the flow: `no_contact_alone_adds_energy_in_a_release`). None has stopped
+    // there, and the upstream mass is that of the grains still moving.
     let upstream = moving_upstream_of_the_section(&open_scenario, &open, &open_out);
     assert!(
         (t(&open).trapping_efficiency - upstream).abs() < 1e-12,
@@ -456,5 +458,143 @@ fn every_touching_pair_is_a_candidate_at_every_step() {
             }
             sim.advance().unwrap();
         }
+    }
+}
+
+/// Regression pinned here: at the end of the no-dam release one grain was in the air 0.7 m
+/// above the bed with more energy than any grain had at the start (seen after fac9bb0). It
+/// had it from the flow, through collisions of many grains at once: over that whole release
+/// (2 s) this audit found 128,531 contacts of two grains alone and 66,147 of a grain with
+/// walls alone, and none of them gained energy. A contact of two grains that touch nothing
+/// else, or of a grain that touches only walls, can only lose energy (REFERENCE.md section 1:
+/// the spring stores it, the dashpot and friction take it away).
+#[test]
+fn no_contact_alone_adds_energy_in_a_release() {
+    let s = quick(&[]);
+    let tank = slitflow::assembly::SettledTank::read(tank(), &s).unwrap();
+    let l = run::layout(&s, Some(&tank)).unwrap();
+    let mut sim = slitflow::simulation::Simulation::with_layout(&s, l.templates, l.walls);
+    let mut audit = Audit::new(&mut sim);
+    for _ in 0..100_000 {
+        sim.advance().unwrap();
+        audit.observe(&mut sim);
+    }
+    eprintln!(
+        "walls alone {:?}, pairs alone {:?}",
+        audit.walls, audit.pairs
+    );
+    for (name, (count, gain)) in [("walls", audit.walls), ("pairs", audit.pairs)] {
+        assert!(count > 10_000, "{count} contacts of {name} alone");
+        assert!(
+            gain < 1e-9,
+            "a contact of {name} alone gained {gain:.3e} of its energy"
+        );
+    }
+}
+
+/// What a body is in, for [`Audit`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Episode {
+    /// Touching nothing.
+    Free,
+    /// Touching walls only, since a step before which its energy was the value, J.
+    Walls(f64),
+    /// Touching only the body given, which touches only it, since a step before which the
+    /// pair's energy was the value, J.
+    Pair(usize, f64),
+    /// Anything else, until it touches nothing again.
+    Crowd,
+}
+
+/// The energy of each contact of a body with walls alone, or of two bodies alone, from the
+/// step before it began to the step after it ended: counts of those contacts and the largest
+/// gain over the energy before.
+struct Audit {
+    episode: Vec<Episode>,
+    energy: Vec<f64>,
+    walls: (usize, f64),
+    pairs: (usize, f64),
+}
+
+impl Audit {
+    fn new(sim: &mut slitflow::simulation::Simulation) -> Self {
+        Self {
+            episode: vec![Episode::Free; sim.bodies.len()],
+            energy: Self::energies(sim),
+            walls: (0, f64::NEG_INFINITY),
+            pairs: (0, f64::NEG_INFINITY),
+        }
+    }
+
+    /// Each body's kinetic energy (at the instant of the positions) and m g z, J.
+    fn energies(sim: &mut slitflow::simulation::Simulation) -> Vec<f64> {
+        sim.evaluate();
+        let b = &sim.bodies;
+        (0..b.len())
+            .map(|i| {
+                b.kinetic_energy_of(i, &sim.gravity, sim.dt)
+                    - b.mass[i] * sim.gravity.dot(&b.position[i])
+            })
+            .collect()
+    }
+
+    fn observe(&mut self, sim: &mut slitflow::simulation::Simulation) {
+        let now = Self::energies(sim);
+        let (sp, t) = (&sim.spheres, sim.time());
+        // For each body: how many bodies it touches, and one of them.
+        let mut bodies = vec![(0, 0); now.len()];
+        let mut walls = vec![false; now.len()];
+        for &(a, b) in &sim.sphere_contacts.pairs {
+            let (a, b) = (a as usize, b as usize);
+            if (sp.position[a] - sp.position[b]).norm() < sp.radius[a] + sp.radius[b] {
+                let (a, b) = (sp.body[a] as usize, sp.body[b] as usize);
+                bodies[a] = (bodies[a].0 + 1, b);
+                bodies[b] = (bodies[b].0 + 1, a);
+            }
+        }
+        for &(a, w) in &sim.wall_contacts.pairs {
+            let (a, wall) = (a as usize, &sim.walls[w as usize]);
+            if wall.is_present(t) && wall.contact(&sp.position[a], sp.radius[a]).is_some() {
+                walls[sp.body[a] as usize] = true;
+            }
+        }
+        let alone_with = |i: usize| (!walls[i] && bodies[i].0 == 1).then_some(bodies[i].1);
+        let free = |i: usize| bodies[i].0 == 0 && !walls[i];
+        let gain = |tally: &mut (usize, f64), before: f64, after: f64| {
+            tally.0 += 1;
+            tally.1 = tally.1.max((after - before) / before.abs());
+        };
+        for i in 0..now.len() {
+            let before = self.episode[i];
+            self.episode[i] = match (bodies[i].0 == 0, walls[i], alone_with(i)) {
+                (true, false, _) => {
+                    match before {
+                        Episode::Walls(e) => gain(&mut self.walls, e, now[i]),
+                        Episode::Pair(j, e) if j > i && free(j) => {
+                            gain(&mut self.pairs, e, now[i] + now[j])
+                        }
+                        _ => {}
+                    }
+                    Episode::Free
+                }
+                (true, true, _) => match before {
+                    Episode::Free => Episode::Walls(self.energy[i]),
+                    Episode::Walls(_) => before,
+                    _ => Episode::Crowd,
+                },
+                (false, _, Some(j)) if alone_with(j) == Some(i) => {
+                    match (before, self.episode[j]) {
+                        (Episode::Free, Episode::Free) => {
+                            Episode::Pair(j, self.energy[i] + self.energy[j])
+                        }
+                        (Episode::Free, Episode::Pair(k, e)) if k == i => Episode::Pair(j, e),
+                        (Episode::Pair(k, _), _) if k == j => before,
+                        _ => Episode::Crowd,
+                    }
+                }
+                _ => Episode::Crowd,
+            };
+        }
+        self.energy = now;
     }
 }
