@@ -1,5 +1,7 @@
 //! Same scenario and seed twice: identical results, bit for bit (engine issue, test 7).
 
+mod common;
+
 use slitflow::run::{run, RunOptions};
 use slitflow::scenario::{parse_str, COLUMN_COLLAPSE};
 
@@ -10,15 +12,7 @@ fn same_scenario_and_seed_give_identical_summaries() {
     let dir = std::env::temp_dir().join(format!("slitflow-determinism-{}", std::process::id()));
     let read = |sub: &str| {
         let out = dir.join(sub);
-        run(
-            &s,
-            "<test>",
-            &RunOptions {
-                out_dir: Some(out.clone()),
-                ..RunOptions::default()
-            },
-        )
-        .unwrap();
+        common::run_into(&s, &out);
         let mut summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
                 .unwrap();

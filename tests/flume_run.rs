@@ -8,7 +8,7 @@
 mod common;
 
 use slitflow::checkpoint::Checkpoint;
-use slitflow::compare::{compare, Tolerances, FLUME_TOLERANCES};
+use slitflow::compare::{compare, Row, ToleranceKind, Tolerances, FLUME_TOLERANCES};
 use slitflow::plot::{plot, Columns, SIZE};
 use slitflow::run::{self, RunOptions};
 use slitflow::scenario::{self, EngineKind, Scenario};
@@ -368,22 +368,46 @@ fn a_release_stopped_and_resumed_measures_the_same() {
     }
 }
 
+/// The two engines released from one tank agree in their statistics: the means of three
+/// releases each (renumbered every 0.02, 0.05 and 0.1 s: the same flow to the roundings,
+/// then three members of its chaotic ensemble) differ by less than the limits of
+/// `tolerances-flume.toml`, which are for two single runs, over sqrt(3).
 #[test]
 fn quick_flume_statistics_agree_between_engines() {
     let dir = folder("engines");
-    let (a, b) = (dir.join("rapier"), dir.join("core"));
-    let mut s = quick(&[]);
-    release(&s, Some(tank()), Some(&a));
-    s.simulation.engine = EngineKind::Core;
-    release(&s, Some(tank()), Some(&b));
     let table = Tolerances::parse(FLUME_TOLERANCES, "tolerances-flume.toml").unwrap();
-    let rows = compare(&a, &b, &table).unwrap();
-    assert!(rows.iter().any(|r| r.quantity == "trapping_efficiency"));
-    for r in &rows {
+    let intervals = [0.02, 0.05, 0.1];
+    let runs: Vec<Vec<Row>> = intervals
+        .iter()
+        .map(|&interval| {
+            let mut s = quick(&[]);
+            s.detection.renumber_interval = interval;
+            let (a, b) = (
+                dir.join(format!("rapier-{interval}")),
+                dir.join(format!("core-{interval}")),
+            );
+            release(&s, Some(tank()), Some(&a));
+            s.simulation.engine = EngineKind::Core;
+            release(&s, Some(tank()), Some(&b));
+            compare(&a, &b, &table).unwrap()
+        })
+        .collect();
+    let names = |rows: &[Row]| rows.iter().map(|r| r.quantity.clone()).collect::<Vec<_>>();
+    assert!(runs.iter().all(|rows| names(rows) == names(&runs[0])));
+    assert!(runs[0].iter().any(|r| r.quantity == "trapping_efficiency"));
+    let n = intervals.len() as f64;
+    for (k, r) in runs[0].iter().enumerate() {
+        let mean = |side: fn(&Row) -> f64| runs.iter().map(|rows| side(&rows[k])).sum::<f64>() / n;
+        let (rapier, core) = (mean(|r| r.a), mean(|r| r.b));
+        let limit = r.tolerance.tolerance / n.sqrt();
+        let scale = match r.tolerance.kind {
+            ToleranceKind::Absolute => 1.0,
+            ToleranceKind::Relative => rapier.abs().max(core.abs()),
+        };
         assert!(
-            r.agrees,
-            "{}: {} (Rapier) against {} (core)",
-            r.quantity, r.a, r.b
+            (rapier - core).abs() <= limit * scale,
+            "{}: mean {rapier} (Rapier) against {core} (core), limit {limit}",
+            r.quantity
         );
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -508,7 +532,8 @@ enum Episode {
 
 /// The energy of each contact of a body with walls alone, or of two bodies alone, from the
 /// step before it began to the step after it ended: counts of those contacts and the largest
-/// gain over the energy before.
+/// gain over the energy before. Bodies are followed in the scenario's numbering (the
+/// simulation renumbers its own).
 struct Audit {
     episode: Vec<Episode>,
     energy: Vec<f64>,
@@ -526,28 +551,31 @@ impl Audit {
         }
     }
 
-    /// Each body's kinetic energy (at the instant of the positions) and m g z, J.
+    /// Each body's kinetic energy (at the instant of the positions) and m g z, J, in the
+    /// scenario's numbering.
     fn energies(sim: &mut slitflow::simulation::Simulation) -> Vec<f64> {
         sim.evaluate();
         let b = &sim.bodies;
-        (0..b.len())
+        let own: Vec<f64> = (0..b.len())
             .map(|i| {
                 b.kinetic_energy_of(i, &sim.gravity, sim.dt)
                     - b.mass[i] * sim.gravity.dot(&b.position[i])
             })
-            .collect()
+            .collect();
+        sim.numbering().in_scenario_order(&own)
     }
 
     fn observe(&mut self, sim: &mut slitflow::simulation::Simulation) {
         let now = Self::energies(sim);
         let (sp, t) = (&sim.spheres, sim.time());
+        let body = |s: usize| sim.numbering().scenario_body(sp.body[s] as usize);
         // For each body: how many bodies it touches, and one of them.
         let mut bodies = vec![(0, 0); now.len()];
         let mut walls = vec![false; now.len()];
         for &(a, b) in &sim.sphere_contacts.pairs {
             let (a, b) = (a as usize, b as usize);
             if (sp.position[a] - sp.position[b]).norm() < sp.radius[a] + sp.radius[b] {
-                let (a, b) = (sp.body[a] as usize, sp.body[b] as usize);
+                let (a, b) = (body(a), body(b));
                 bodies[a] = (bodies[a].0 + 1, b);
                 bodies[b] = (bodies[b].0 + 1, a);
             }
@@ -555,7 +583,7 @@ impl Audit {
         for &(a, w) in &sim.wall_contacts.pairs {
             let (a, wall) = (a as usize, &sim.walls[w as usize]);
             if wall.is_present(t) && wall.contact(&sp.position[a], sp.radius[a]).is_some() {
-                walls[sp.body[a] as usize] = true;
+                walls[body(a)] = true;
             }
         }
         let alone_with = |i: usize| (!walls[i] && bodies[i].0 == 1).then_some(bodies[i].1);

@@ -105,15 +105,7 @@ fn a_run_without_record_writes_no_recording() {
     let dir = std::env::temp_dir().join(format!("slitflow-no-recording-{}", std::process::id()));
     let mut s = scenario(&column(0.31, 0.001));
     s.output.record_interval = 1e-4;
-    run(
-        &s,
-        "<test>",
-        &RunOptions {
-            out_dir: Some(dir.clone()),
-            ..RunOptions::default()
-        },
-    )
-    .unwrap();
+    common::run_into(&s, &dir);
     assert!(dir.join("summary.json").is_file());
     assert!(!dir.join("recording.rrd").exists());
     std::fs::remove_dir_all(&dir).ok();

@@ -4,6 +4,7 @@
 //! spheres that contacts are made of (one entry per sphere, pointing at its body).
 
 mod clump;
+pub mod permutation;
 mod set;
 mod sphere_set;
 mod template;

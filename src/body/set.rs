@@ -1,5 +1,6 @@
 //! Rigid-body state of every body, as flat arrays (structure of arrays).
 
+use super::permutation::gathered;
 use crate::math::{Quat, Vec3};
 use crate::parallel;
 
@@ -137,6 +138,23 @@ impl BodySet {
     /// Total mass, kg.
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
+    }
+
+    /// The bodies renumbered: body `k` is body `from[k]` of this set.
+    pub fn gathered(&self, from: &[u32]) -> Self {
+        Self {
+            position: gathered(&self.position, from),
+            velocity: gathered(&self.velocity, from),
+            orientation: gathered(&self.orientation, from),
+            angular_momentum: gathered(&self.angular_momentum, from),
+            angular_velocity: gathered(&self.angular_velocity, from),
+            mass: gathered(&self.mass, from),
+            inertia: gathered(&self.inertia, from),
+            symmetry_axis: gathered(&self.symmetry_axis, from),
+            force: gathered(&self.force, from),
+            torque: gathered(&self.torque, from),
+            frozen: gathered(&self.frozen, from),
+        }
     }
 
     /// Freezes body `i` where it is, returning the kinetic energy it had (J, as in

@@ -1,5 +1,6 @@
 //! Constituent spheres: what contacts are made of.
 
+use super::permutation::gathered;
 use super::{BodyIndex, BodySet};
 use crate::material::MaterialId;
 use crate::math::Vec3;
@@ -39,6 +40,21 @@ impl SphereSet {
         self.radius.push(radius);
         self.material.push(material);
         self.position.push(Vec3::zeros());
+    }
+
+    /// The spheres renumbered, sphere `k` being sphere `from[k]` of this set, with their
+    /// bodies renumbered too: body `b` becomes `body_to[b]`.
+    pub fn gathered(&self, from: &[u32], body_to: &[u32]) -> Self {
+        Self {
+            body: from
+                .iter()
+                .map(|&i| body_to[self.body[i as usize] as usize])
+                .collect(),
+            offset: gathered(&self.offset, from),
+            radius: gathered(&self.radius, from),
+            material: gathered(&self.material, from),
+            position: gathered(&self.position, from),
+        }
     }
 
     /// Places every sphere from its body's pose.

@@ -5,8 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-/// The first bytes of a checkpoint file (format version 1).
-const MAGIC: &[u8; 8] = b"SFCKPT01";
+/// The first bytes of a checkpoint file (format version 2: the state keeps the
+/// simulation's numbering of the bodies).
+const MAGIC: &[u8; 8] = b"SFCKPT02";
 
 /// The two slots of a run's folder, written in turn.
 pub const SLOTS: [&str; 2] = ["checkpoint-a.bin", "checkpoint-b.bin"];
@@ -23,6 +24,13 @@ pub fn frame(payload: &[u8]) -> Vec<u8> {
 
 /// The payload of a framed file, or why the file is not a whole checkpoint.
 pub fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
+    if bytes.len() >= 8 && bytes[..6] == MAGIC[..6] && bytes[..8] != MAGIC[..] {
+        return Err(format!(
+            "a checkpoint of format version {}, this slitflow reads version {}",
+            String::from_utf8_lossy(&bytes[6..8]),
+            String::from_utf8_lossy(&MAGIC[6..])
+        ));
+    }
     if bytes.len() < 20 || &bytes[..8] != MAGIC {
         return Err("not a slitflow checkpoint (bad magic)".into());
     }

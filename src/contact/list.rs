@@ -29,6 +29,36 @@ impl ContactList {
         self.pairs.is_empty()
     }
 
+    /// Renumbers the spheres of the pairs, sphere `s` becoming `sphere_to[s]`; the partners
+    /// too when they are spheres (`partners_are_spheres`, else walls). A sphere pair keeps
+    /// the lower index first, its tangential force then turned to act on the new first
+    /// sphere; the list is sorted again, each pair with its coefficients and history.
+    pub fn renumber(&mut self, sphere_to: &[u32], partners_are_spheres: bool) {
+        let mut moved: Vec<((SphereIndex, u32), PairParams, History)> = self
+            .pairs
+            .iter()
+            .zip(&self.params)
+            .zip(&self.history)
+            .map(|((&(a, b), &p), &h)| {
+                let a = sphere_to[a as usize];
+                if !partners_are_spheres {
+                    return ((a, b), p, h);
+                }
+                let b = sphere_to[b as usize];
+                if a < b {
+                    ((a, b), p, h)
+                } else {
+                    ((b, a), p, History { force: -h.force })
+                }
+            })
+            .collect();
+        moved.par_sort_unstable_by_key(|m| m.0);
+        let (pairs, rest): (Vec<_>, Vec<_>) =
+            moved.into_iter().map(|(a, p, h)| (a, (p, h))).unzip();
+        (self.params, self.history) = rest.into_iter().unzip();
+        self.pairs = pairs;
+    }
+
     /// Replaces the candidates by `pairs` (any order; repeats are dropped), mixing
     /// coefficients with `params` and keeping the history of every pair that was already a
     /// candidate. Sorting and mixing run on the pool's threads; the list is the same on any
@@ -76,5 +106,38 @@ mod tests {
         assert_eq!(list.history[0].force, Vec3::zeros());
         assert_eq!(list.history[1].force, Vec3::new(1.0, 2.0, 3.0));
         assert_eq!(list.history[2].force, Vec3::new(4.0, 5.0, 6.0));
+    }
+
+    #[test]
+    fn renumbered_pairs_keep_their_history_on_the_new_first_sphere() {
+        let params = |a: u32, b: u32| PairParams {
+            kn: (10 * a + b) as f64,
+            ..PairParams::default()
+        };
+        let mut list = ContactList::default();
+        list.replace(vec![(0, 1), (1, 2), (0, 3)], params);
+        for (h, f) in list.history.iter_mut().zip([1.0, 2.0, 3.0]) {
+            h.force = Vec3::new(f, 0.0, 0.0);
+        }
+        // Sphere 0 becomes 3, 1 becomes 0, 2 stays, 3 becomes 1.
+        list.renumber(&[3, 0, 2, 1], true);
+        assert_eq!(list.pairs, vec![(0, 2), (0, 3), (1, 3)]);
+        let forces: Vec<f64> = list.history.iter().map(|h| h.force.x).collect();
+        assert_eq!(
+            forces,
+            [3.0, -1.0, -2.0],
+            "a swapped pair's force acts on its new first"
+        );
+        let kn: Vec<f64> = list.params.iter().map(|p| p.kn).collect();
+        assert_eq!(kn, [12.0, 1.0, 3.0], "each pair keeps its coefficients");
+        let mut walls = ContactList::default();
+        walls.replace(vec![(0, 7), (1, 5)], params);
+        walls.history[0].force = Vec3::new(1.0, 0.0, 0.0);
+        walls.renumber(&[3, 0, 2, 1], false);
+        assert_eq!(walls.pairs, vec![(0, 5), (3, 7)]);
+        assert_eq!(
+            walls.history[1].force.x, 1.0,
+            "a wall stays the second side"
+        );
     }
 }

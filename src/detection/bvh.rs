@@ -60,6 +60,11 @@ impl WallTree {
 }
 
 impl BvhSearch {
+    /// Drops the spheres' tree: the next search builds it anew.
+    pub fn forget_spheres(&mut self) {
+        self.tree = None;
+    }
+
     /// The candidates at the current positions: trees of bounds inflated by half the skin
     /// propose, the gap decides. The spheres' tree of the last search is refitted when the
     /// spheres are the same (parry's binned build was most of a rebuild's time), the walls'

@@ -40,6 +40,15 @@ pub struct Detector {
     pub search: Search,
 }
 
+impl Search {
+    /// Forgets what the search kept of the spheres (they were renumbered).
+    pub fn forget_spheres(&mut self) {
+        if let Search::Bvh(s) = self {
+            s.forget_spheres();
+        }
+    }
+}
+
 impl Detector {
     /// Lists every pair of spheres of different bodies whose gap is below the skin, and every
     /// sphere-wall pair likewise, for the walls present (`present[w]`).

@@ -210,7 +210,7 @@ impl FlumeMonitor {
     /// The measure stage at the current state of `sim`, `time` s after release.
     pub fn observe(&mut self, sim: &mut Simulation, time: f64) {
         let loads = sim.wall_loads(&self.posts);
-        let bodies = &sim.bodies;
+        let bodies = sim.scenario_bodies();
         let beds: Vec<BedPosition> = bodies
             .position
             .iter()

@@ -63,7 +63,8 @@ impl Colouring {
         sim: &Simulation,
         portions: Option<&[u8]>,
     ) -> (Vec<Color>, Option<String>) {
-        let body = &sim.spheres.body;
+        let (spheres, bodies) = (sim.scenario_spheres(), sim.scenario_bodies());
+        let body = &spheres.body;
         let (scheme, colours): (Scheme, Vec<Color>) = match portions {
             Some(p) => (
                 Scheme::Portion,
@@ -77,7 +78,7 @@ impl Colouring {
             None => (
                 Scheme::Speed,
                 body.iter()
-                    .map(|&b| speed_colour(sim.bodies.velocity[b as usize].norm() / self.top_speed))
+                    .map(|&b| speed_colour(bodies.velocity[b as usize].norm() / self.top_speed))
                     .collect(),
             ),
         };

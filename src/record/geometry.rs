@@ -197,7 +197,12 @@ pub fn log_static(
                 .with_colors([colour(ROUGHNESS_COLOUR)]),
         )?;
     }
-    let radii: Vec<f32> = sim.spheres.radius.iter().map(|&r| r as f32).collect();
+    let radii: Vec<f32> = sim
+        .scenario_spheres()
+        .radius
+        .iter()
+        .map(|&r| r as f32)
+        .collect();
     stream.log_static(
         "world/particles",
         &rerun::Points3D::update_fields().with_radii(radii),

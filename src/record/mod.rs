@@ -184,7 +184,7 @@ impl Recorder {
         let time = sim.time();
         self.at(sim.step, time);
         let positions: Vec<[f32; 3]> = sim
-            .spheres
+            .scenario_spheres()
             .position
             .iter()
             .map(|p| [p.x as f32, p.y as f32, p.z as f32])

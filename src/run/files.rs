@@ -45,9 +45,10 @@ pub(super) fn write(
 /// the flat state on the core (whose body frame is the principal frame); with the portion
 /// P1-P5 of each body (0: not cut yet) when the run has them.
 fn final_state_csv(summary: &Summary, sim: &mut Simulation, portions: Option<&[u8]>) -> String {
+    let numbering = sim.numbering().clone();
     let rows: Vec<(Vec3, Quat, Vec3, Vec3, f64)> = match sim.rapier_model() {
-        Some(model) => model
-            .handles
+        Some(model) => numbering
+            .in_scenario_order(&model.handles)
             .iter()
             .map(|&h| {
                 let rb = &model.bodies[h];
@@ -61,7 +62,7 @@ fn final_state_csv(summary: &Summary, sim: &mut Simulation, portions: Option<&[u
             })
             .collect(),
         None => {
-            let b = &sim.bodies;
+            let b = sim.scenario_bodies();
             (0..b.len())
                 .map(|i| {
                     (

@@ -175,8 +175,9 @@ pub fn settle(
             )));
         }
         time += sim.time();
+        let (bodies, spheres) = (sim.scenario_bodies(), sim.scenario_spheres());
         for (t, i) in templates.iter_mut().zip(0..) {
-            t.position = sim.bodies.position[i];
+            t.position = bodies.position[i];
             t.velocity = Vec3::zeros();
             t.angular_velocity = Vec3::zeros();
         }
@@ -186,8 +187,8 @@ pub fn settle(
             return Ok(SettledTank::new(
                 &provenance,
                 (&templates[own..], own),
-                &sim.bodies,
-                &sim.spheres,
+                &bodies,
+                &spheres,
                 &materials,
                 &Flume::new(&spec_of(scenario)).point(0.0, 0.0, 0.0),
                 time,
@@ -298,19 +299,18 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
     plan.series = series;
     let end = time_loop::run(&mut sim, plan);
     let stop_reason = if end.at_rest { "at_rest" } else { "max_time" };
+    let mass = sim.scenario_bodies().mass.clone();
     let measured = FlumeEnd {
         stop_reason,
-        flume: monitor
-            .as_ref()
-            .map(|m| (m.results(&end.series, &sim.bodies.mass), m)),
+        flume: monitor.as_ref().map(|m| (m.results(&end.series, &mass), m)),
         column: scenario.column.as_ref().zip(settled_height).map(|(c, h)| {
             let frame = ColumnFrame::of(&flume, &sim);
             deposit::measure(
                 c,
                 (d_max, h),
                 gravity,
-                &frame.grains(&sim),
-                (&frame.body_x, &sim.bodies.mass),
+                &frame.grains(),
+                (&frame.body_x, &mass),
             )
         }),
     };
@@ -318,32 +318,40 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
 }
 
 /// The sphere centres of a column run (x from the back wall, y from the side wall at
-/// y_min, z above the bed) and the bodies' centres along x, m.
+/// y_min, z above the bed) and radii, and the bodies' centres along x, m.
 struct ColumnFrame {
     x: Vec<f64>,
     y: Vec<f64>,
     z: Vec<f64>,
+    r: Vec<f64>,
     body_x: Vec<f64>,
 }
 
 impl ColumnFrame {
     fn of(flume: &Flume, sim: &Simulation) -> Self {
         let origin = flume.point(0.0, flume.roughness_top(0), 0.0);
-        let p = &sim.spheres.position;
+        let spheres = sim.scenario_spheres();
+        let p = &spheres.position;
         Self {
             x: p.iter().map(|p| p.x - origin.x).collect(),
             y: p.iter().map(|p| p.y - flume.lateral.0).collect(),
             z: p.iter().map(|p| p.z - origin.z).collect(),
-            body_x: sim.bodies.position.iter().map(|p| p.x - origin.x).collect(),
+            r: spheres.radius.clone(),
+            body_x: sim
+                .scenario_bodies()
+                .position
+                .iter()
+                .map(|p| p.x - origin.x)
+                .collect(),
         }
     }
 
-    fn grains<'a>(&'a self, sim: &'a Simulation) -> Grains<'a> {
+    fn grains(&self) -> Grains<'_> {
         Grains {
             x: &self.x,
             y: &self.y,
             z: &self.z,
-            r: &sim.spheres.radius,
+            r: &self.r,
         }
     }
 }
@@ -354,7 +362,7 @@ impl ColumnFrame {
 fn column_height(column: &ColumnSpec, flume: &Flume, sim: &Simulation, d_max: f64) -> f64 {
     let frame = ColumnFrame::of(flume, sim);
     let bin = column.deposit.bin.unwrap_or(d_max);
-    let profile = Profile::of(&frame.grains(sim), bin, column.width);
+    let profile = Profile::of(&frame.grains(), bin, column.width);
     let mut inside: Vec<f64> = profile
         .x
         .iter()

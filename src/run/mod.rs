@@ -295,11 +295,12 @@ impl Context<'_> {
         flume: Option<FlumeEnd>,
     ) -> Result<RunOutcome, Error> {
         let (scenario, options) = (self.scenario, self.options);
+        let bodies = sim.scenario_bodies().into_owned();
         let by_side = flume
             .as_ref()
             .and_then(|f| f.flume.as_ref())
-            .and_then(|(_, m)| m.masses_by_side(&sim.bodies.mass));
-        let mass_balance = MassBalance::new(&sim.bodies, sim.initial_mass(), by_side);
+            .and_then(|(_, m)| m.masses_by_side(&bodies.mass));
+        let mass_balance = MassBalance::new(&bodies, sim.initial_mass(), by_side);
         if !mass_balance.holds() && end.failure.is_none() {
             end.failure = Some(Error::MassBalance(format!(
                 "the parts differ from the {:.6} kg at the start by {:.3e} of it: {:?}",

@@ -109,12 +109,18 @@ pub struct DetectionSpec {
     /// is rebuilt when a sphere has moved more than half the skin.
     #[serde(default = "default_skin")]
     pub skin: f64,
+    /// Simulated time between two renumberings of the bodies along the Morton curve of where
+    /// they are, s (at the first list rebuild once it has passed; 0: never). Only the order
+    /// of the sums changes: outputs are in the scenario's numbering.
+    #[serde(default = "default_renumber_interval")]
+    pub renumber_interval: f64,
 }
 
 impl Default for DetectionSpec {
     fn default() -> Self {
         Self {
             skin: default_skin(),
+            renumber_interval: default_renumber_interval(),
         }
     }
 }
@@ -392,6 +398,10 @@ fn default_max_dt_over_tc() -> f64 {
 
 fn default_skin() -> f64 {
     0.003
+}
+
+fn default_renumber_interval() -> f64 {
+    0.05
 }
 
 fn default_max_overlap() -> f64 {

@@ -13,6 +13,7 @@ pub(super) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     v.finite3(&sim.gravity, "simulation.gravity")?;
     v.positive(sim.max_dt_over_tc, "simulation.max_dt_over_tc")?;
     v.positive(s.detection.skin, "detection.skin")?;
+    v.non_negative(s.detection.renumber_interval, "detection.renumber_interval")?;
     v.finite(s.energy.datum, "energy.datum")?;
     v.positive(s.output.interval, "output.interval")?;
     v.positive(s.output.record_interval, "output.record_interval")?;

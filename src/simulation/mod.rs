@@ -2,10 +2,12 @@
 //! record and the energy ledger. [`step`] holds the stage order of one step.
 
 mod forces;
+mod numbering;
 mod profile;
 mod state;
 pub mod step;
 
+pub use numbering::Numbering;
 pub use profile::StageTimes;
 pub use state::SimState;
 
@@ -55,9 +57,9 @@ impl std::fmt::Display for Touching {
 
 /// Everything one run advances.
 pub struct Simulation {
-    /// Rigid-body state.
+    /// Rigid-body state, in the simulation's numbering ([`Simulation::numbering`]).
     pub bodies: BodySet,
-    /// Constituent spheres.
+    /// Constituent spheres, in the simulation's numbering.
     pub spheres: SphereSet,
     /// Static geometry.
     pub walls: Vec<Wall>,
@@ -91,6 +93,9 @@ pub struct Simulation {
     domain: Domain,
     max_speed: f64,
     initial_mass: f64,
+    numbering: Numbering,
+    /// Steps between two renumberings (`None`: never).
+    renumber_every: Option<u64>,
 }
 
 impl Simulation {
@@ -139,6 +144,8 @@ impl Simulation {
             .max_speed
             .unwrap_or_else(|| default_max_speed(&closed, &gravity, &bodies.velocity));
         let domain = closed.open_against(&gravity);
+        let every = scenario.detection.renumber_interval / scenario.simulation.dt;
+        let numbering = Numbering::identity(bodies.len(), spheres.len());
         Self {
             spheres,
             walls,
@@ -166,6 +173,8 @@ impl Simulation {
             domain,
             max_speed,
             initial_mass: bodies.total_mass(),
+            numbering,
+            renumber_every: (every > 0.0).then(|| (every.round() as u64).max(1)),
             bodies,
         }
     }

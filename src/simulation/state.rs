@@ -2,7 +2,7 @@
 //! of a [`Simulation`] (walls, materials, the Rapier model, buffers) is rebuilt from the
 //! scenario and the bodies' templates.
 
-use super::Simulation;
+use super::{Numbering, Simulation};
 use crate::body::{BodySet, SphereSet};
 use crate::contact::ContactList;
 use crate::detection::SkinTracker;
@@ -28,6 +28,8 @@ pub struct SimState {
     pub ledger: EnergyLedger,
     /// Steps taken.
     pub step: u64,
+    /// The simulation's numbering of the bodies and spheres above.
+    pub numbering: Numbering,
 }
 
 impl Simulation {
@@ -42,6 +44,7 @@ impl Simulation {
             tracker: self.detector.tracker.clone(),
             ledger: self.ledger.clone(),
             step: self.step,
+            numbering: self.numbering.clone(),
         }
     }
 
@@ -55,6 +58,7 @@ impl Simulation {
         self.detector.tracker = state.tracker;
         self.ledger = state.ledger;
         self.step = state.step;
+        self.renumber_to(state.numbering);
         self.evaluated = None;
         self.index_contacts();
     }

@@ -1,7 +1,9 @@
 //! The stage order of one step, written once:
 //!
 //! 1. **detect**: rebuild the candidate lists if a sphere has moved half the skin or a wall
-//!    has gone (broad phase), at the positions of this step;
+//!    has gone (broad phase), at the positions of this step; before a rebuild, renumber the
+//!    bodies along the Morton curve when `detection.renumber_interval` has passed
+//!    (`src/simulation/numbering.rs`);
 //! 2. **forces**: contact kernels and the contact law on every candidate, at the same
 //!    positions, so forces of step n come from the positions of step n (no lag);
 //! 3. **measure**: the energy ledger books this step's losses; a sample of E_p, E_k and
@@ -72,7 +74,7 @@ impl Simulation {
         match bad {
             Some((body, speed)) => Err(Error::Unstable {
                 step: self.step,
-                body,
+                body: self.numbering.scenario_body(body),
                 what: if speed.is_finite() {
                     format!(
                         "speed {speed:.3e} m/s above guards.max_speed = {:.3} m/s",
@@ -87,11 +89,15 @@ impl Simulation {
     }
 
     /// The deepest contact of this step (evaluated first if it was not): its overlap over
-    /// the smaller radius, its body and what that touches.
+    /// the smaller radius, its body and what that touches (bodies in the scenario's
+    /// numbering).
     pub fn deepest_contact(&mut self) -> DeepestContact {
         self.evaluate();
         let d = self.deepest;
-        let body = |s: u32| self.spheres.body[s as usize] as usize;
+        let body = |s: u32| {
+            self.numbering
+                .scenario_body(self.spheres.body[s as usize] as usize)
+        };
         DeepestContact {
             ratio: d.ratio,
             body: body(d.pair.0),
@@ -158,7 +164,7 @@ impl Simulation {
                 EscapePolicy::Stop => {
                     return Err(Error::Unstable {
                         step: self.step,
-                        body: i,
+                        body: self.numbering.scenario_body(i),
                         what,
                     })
                 }
@@ -166,9 +172,10 @@ impl Simulation {
                     let kinetic = self.bodies.freeze(i, &self.gravity, self.dt);
                     self.ledger.escape(kinetic);
                     eprintln!(
-                        "slitflow: step {}: body {i} {what}; frozen there and counted as \
+                        "slitflow: step {}: body {} {what}; frozen there and counted as \
                          escaped (guards.on_escape = \"continue\")",
-                        self.step
+                        self.step,
+                        self.numbering.scenario_body(i)
                     );
                 }
             }
@@ -182,7 +189,8 @@ impl Simulation {
         self.integrate()
     }
 
-    /// Stage 1: rebuilds the candidate lists when they may miss a contact.
+    /// Stage 1: rebuilds the candidate lists when they may miss a contact, renumbering the
+    /// bodies first when that is due.
     fn detect(&mut self) {
         let t = self.time();
         if !self
@@ -192,6 +200,7 @@ impl Simulation {
         {
             return;
         }
+        self.renumber_if_due();
         self.detector.tracker.mark(&self.spheres, &self.walls, t);
         let present = self.detector.tracker.present().to_vec();
         let found = self.detector.rebuild(&self.spheres, &self.walls, &present);

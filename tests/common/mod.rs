@@ -144,3 +144,12 @@ pub fn summary_without_wall_clock(dir: &std::path::Path) -> serde_json::Value {
     o.remove("particle_steps_per_second");
     v
 }
+
+/// Runs `s` (named `<test>` in messages) with its files written into `out`.
+pub fn run_into(s: &Scenario, out: &std::path::Path) -> slitflow::run::RunOutcome {
+    let options = slitflow::run::RunOptions {
+        out_dir: Some(out.to_path_buf()),
+        ..slitflow::run::RunOptions::default()
+    };
+    slitflow::run::run(s, "<test>", &options).unwrap()
+}
