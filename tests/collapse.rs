@@ -46,7 +46,7 @@ fn settled_bed_stays_at_rest() {
     let mut sim = outcome.simulation;
     let start = sim.sample();
     let mechanical = |r: &slitflow::energy::EnergySample| r.potential + r.kinetic + r.elastic;
-    let x0 = sim.bodies.position.clone();
+    let x0 = sim.scenario_bodies().position.clone();
     for _ in 0..10_000 {
         sim.advance().expect("stable");
         let r = sim.sample();
@@ -64,7 +64,7 @@ fn settled_bed_stays_at_rest() {
     // Spheres roll without resistance in this model, so a surface grain may still settle
     // into a hollow; the bed itself must not creep.
     let crept = sim
-        .bodies
+        .scenario_bodies()
         .position
         .iter()
         .zip(&x0)

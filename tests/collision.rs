@@ -47,7 +47,7 @@ material = "grain"
         }
         assert!(sim.step < 100_000, "the spheres never separated");
     }
-    let v = &sim.bodies.velocity;
+    let v = &sim.scenario_bodies().velocity;
     let e = (v[1].x - v[0].x) / 1.0;
     (e, touching_steps as f64 * 1e-7)
 }

@@ -171,7 +171,7 @@ fn regression_a_body_thrown_higher_than_the_margin_has_not_escaped() {
     s.simulation.duration = 1.2;
     let outcome = run(&s, "<test>", &RunOptions::default()).expect("nothing leaves");
     assert_eq!(outcome.summary.mass_balance.escaped_bodies, 0);
-    let top = outcome.simulation.bodies.position[1].z;
+    let top = outcome.simulation.scenario_bodies().position[1].z;
     // 10 m/s up from 0.3 m, 1.2 s later: 0.3 + 12 - 0.5 g 1.44 = 5.24 m, on its way down.
     assert!((top - 5.237).abs() < 0.01, "at z = {top} m");
 }

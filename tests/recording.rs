@@ -45,8 +45,10 @@ fn recording_holds_the_frames_scalars_and_geometry_of_the_run() {
     let steps: Vec<i64> = frames.iter().map(|f| f.0).collect();
     assert_eq!(steps, (0..=20).map(|k| k * 1000).collect::<Vec<_>>());
     let last = &frames.last().unwrap().1;
-    assert_eq!(last.len(), sim.spheres.len(), "a point per sphere");
-    for (p, q) in last.iter().zip(&sim.spheres.position) {
+    let spheres = sim.scenario_spheres();
+    assert_eq!(last.len(), spheres.len(), "a point per sphere");
+    // In the scenario's numbering, whatever the simulation's own.
+    for (p, q) in last.iter().zip(&spheres.position) {
         assert_eq!(
             *p,
             [q.x as f32, q.y as f32, q.z as f32],
