@@ -8,7 +8,7 @@ use crate::geometry::Wall;
 use crate::math::{to_glam, Vec3};
 use crate::parallel::piece;
 use parry3d_f64::bounding_volume::Aabb;
-use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhLeafUpdateStatus, BvhWorkspace};
 use rayon::prelude::*;
 
 /// A tree is refitted to the moved spheres at most this many times in a row before it is
@@ -25,6 +25,8 @@ pub struct BvhSearch {
     refits: u32,
     /// The bounded walls' tree of the last search.
     walls: Option<WallTree>,
+    /// What the last refit did to each leaf (parry's scratch space).
+    statuses: Vec<BvhLeafUpdateStatus>,
 }
 
 /// A tree of the bounded walls present, inflated by half the skin. Walls do not move: the
@@ -69,8 +71,10 @@ impl BvhSearch {
     /// propose, the gap decides. The spheres' tree of the last search is refitted when the
     /// spheres are the same (parry's binned build was most of a rebuild's time), the walls'
     /// is kept while the same walls are present; the gap decides, so the trees' shapes never
-    /// change the candidates. The spheres are put to the walls' tree on all threads, each
-    /// thread's pairs in sphere order.
+    /// change the candidates. The refit and the tree's traversal of itself run on all threads
+    /// (parry's `parallel` feature: the same tree and the same pairs, in the same order, as
+    /// its serial ones), and so does putting the spheres to the walls' tree, each thread's
+    /// pairs in sphere order.
     pub fn find(
         &mut self,
         spheres: &SphereSet,
@@ -85,15 +89,17 @@ impl BvhSearch {
             .zip(&spheres.radius)
             .map(|(x, &r)| inflated(x, x, r + half_skin))
             .collect();
-        let mut out = Candidates::default();
         let tree = match self.tree.take() {
             Some(mut tree)
                 if tree.leaf_count() as usize == bounds.len() && self.refits < REFITS_PER_BUILD =>
             {
-                for (i, b) in bounds.iter().enumerate() {
-                    tree.insert_or_update_partially(*b, i as u32, 0.0);
-                }
-                tree.refit(&mut self.workspace);
+                let updates: Vec<(Aabb, u32, f64)> = bounds
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, b)| (*b, i as u32, 0.0))
+                    .collect();
+                tree.insert_or_update_batch_partially_parallel(&updates, &mut self.statuses);
+                tree.refit_parallel(&mut self.workspace);
                 self.refits += 1;
                 tree
             }
@@ -103,11 +109,15 @@ impl BvhSearch {
             }
         };
         let tree = self.tree.insert(tree);
-        tree.traverse_bvtt_single_tree::<false>(&mut self.workspace, &mut |a, b| {
-            if near_pair(spheres, a as usize, b as usize, skin) {
-                out.sphere_pairs.push((a.min(b), a.max(b)));
-            }
-        });
+        let mut out = Candidates {
+            sphere_pairs: tree
+                .traverse_bvtt_single_tree_parallel::<false>()
+                .into_par_iter()
+                .filter(|&(a, b)| near_pair(spheres, a as usize, b as usize, skin))
+                .map(|(a, b)| (a.min(b), a.max(b)))
+                .collect(),
+            wall_pairs: Vec::new(),
+        };
 
         plane_pairs(spheres, walls, present, skin, &mut out.wall_pairs);
         let built_for = (present.to_vec(), half_skin);

@@ -8,6 +8,11 @@ use std::time::{Duration, Instant};
 pub struct StageTimes {
     /// Stage 1: staleness check and candidate-list rebuilds.
     pub detect: Duration,
+    /// Of stage 1: the search's trees or cells and the pairs they propose.
+    pub search: Duration,
+    /// Of stage 1: the lists' sorting, history carried over, coefficients mixed, the
+    /// incidence table.
+    pub lists: Duration,
     /// Stage 2: contact forces and their gathering onto bodies.
     pub forces: Duration,
     /// Stage 3: energy samples.
@@ -40,6 +45,12 @@ impl fmt::Display for StageTimes {
         ] {
             let s = d.as_secs_f64();
             writeln!(f, "  {name:<10} {s:9.3} s  {:5.1} %", 100.0 * s / total)?;
+            if name == "detect" {
+                for (part, d) in [("search", self.search), ("lists", self.lists)] {
+                    let s = d.as_secs_f64();
+                    writeln!(f, "    {part:<8} {s:9.3} s  {:5.1} %", 100.0 * s / total)?;
+                }
+            }
         }
         Ok(())
     }

@@ -203,7 +203,9 @@ impl Simulation {
         self.renumber_if_due();
         self.detector.tracker.mark(&self.spheres, &self.walls, t);
         let present = self.detector.tracker.present().to_vec();
+        let start = Instant::now();
         let found = self.detector.rebuild(&self.spheres, &self.walls, &present);
+        let start = StageTimes::lap(&mut self.times.search, start);
         let (spheres, bodies, materials, walls) =
             (&self.spheres, &self.bodies, &self.materials, &self.walls);
         let side = |s: u32| {
@@ -228,5 +230,6 @@ impl Simulation {
             mix(s, &wall.partner(), wall.material)
         });
         self.index_contacts();
+        StageTimes::lap(&mut self.times.lists, start);
     }
 }
