@@ -1,6 +1,7 @@
 //! Rigid-body state of every body, as flat arrays (structure of arrays).
 
 use super::permutation::gathered;
+use crate::dynamics::Rotor;
 use crate::math::{Quat, Vec3};
 use crate::parallel;
 
@@ -20,11 +21,12 @@ pub struct BodySet {
     pub angular_velocity: Vec<Vec3>,
     /// Mass, kg.
     pub mass: Vec<f64>,
+    /// 1 / mass, 1/kg (the integrator multiplies by it).
+    pub inverse_mass: Vec<f64>,
     /// Principal moments of inertia, kg m^2.
     pub inertia: Vec<Vec3>,
-    /// The principal axis of symmetry (0, 1, 2): the one whose moment differs from the other
-    /// two (any for a sphere).
-    pub symmetry_axis: Vec<usize>,
+    /// The constants of the torque-free rotation, from the principal moments.
+    pub rotor: Vec<Rotor>,
     /// Force accumulated this step, N.
     pub force: Vec<Vec3>,
     /// Torque about the centre of mass accumulated this step, N m.
@@ -44,8 +46,9 @@ impl BodySet {
             angular_momentum: Vec::with_capacity(n),
             angular_velocity: Vec::with_capacity(n),
             mass: Vec::with_capacity(n),
+            inverse_mass: Vec::with_capacity(n),
             inertia: Vec::with_capacity(n),
-            symmetry_axis: Vec::with_capacity(n),
+            rotor: Vec::with_capacity(n),
             force: Vec::with_capacity(n),
             torque: Vec::with_capacity(n),
             frozen: Vec::with_capacity(n),
@@ -80,16 +83,9 @@ impl BodySet {
         self.angular_momentum.push(momentum);
         self.angular_velocity.push(angular_velocity);
         self.mass.push(mass);
+        self.inverse_mass.push(mass.recip());
         self.inertia.push(inertia);
-        let mean = inertia.mean();
-        let odd = (0..3)
-            .max_by(|&a, &b| {
-                (inertia[a] - mean)
-                    .abs()
-                    .total_cmp(&(inertia[b] - mean).abs())
-            })
-            .expect("three moments");
-        self.symmetry_axis.push(odd);
+        self.rotor.push(Rotor::new(&inertia));
         self.force.push(Vec3::zeros());
         self.torque.push(Vec3::zeros());
         self.frozen.push(false);
@@ -149,8 +145,9 @@ impl BodySet {
             angular_momentum: gathered(&self.angular_momentum, from),
             angular_velocity: gathered(&self.angular_velocity, from),
             mass: gathered(&self.mass, from),
+            inverse_mass: gathered(&self.inverse_mass, from),
             inertia: gathered(&self.inertia, from),
-            symmetry_axis: gathered(&self.symmetry_axis, from),
+            rotor: gathered(&self.rotor, from),
             force: gathered(&self.force, from),
             torque: gathered(&self.torque, from),
             frozen: gathered(&self.frozen, from),

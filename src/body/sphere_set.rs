@@ -57,14 +57,19 @@ impl SphereSet {
         }
     }
 
-    /// Places every sphere from its body's pose.
-    pub fn update_positions(&mut self, bodies: &BodySet) {
+    /// Places every sphere from its body's pose, and returns how far the farthest sphere
+    /// now lies from its place in `reference` (the spheres' positions at some earlier
+    /// step), squared, m^2; infinite when `reference` does not hold every sphere.
+    pub fn update_positions(&mut self, bodies: &BodySet, reference: &[Vec3]) -> f64 {
         let (body, offset) = (&self.body, &self.offset);
+        let reference = (reference.len() == self.len()).then_some(reference);
         let span = piece(self.position.len());
-        self.position
+        let farthest = self
+            .position
             .par_chunks_mut(span)
             .enumerate()
-            .for_each(|(c, positions)| {
+            .map(|(c, positions)| {
+                let mut farthest = 0.0f64;
                 for (j, p) in positions.iter_mut().enumerate() {
                     let k = c * span + j;
                     let b = body[k] as usize;
@@ -73,7 +78,17 @@ impl SphereSet {
                     } else {
                         bodies.position[b] + bodies.orientation[b] * offset[k]
                     };
+                    if let Some(x0) = reference {
+                        farthest = farthest.max((*p - x0[k]).norm_squared());
+                    }
                 }
-            });
+                farthest
+            })
+            .reduce(|| 0.0, f64::max);
+        if reference.is_some() {
+            farthest
+        } else {
+            f64::INFINITY
+        }
     }
 }

@@ -13,6 +13,11 @@ pub struct SkinTracker {
     reference: Vec<Vec3>,
     present: Vec<bool>,
     rebuilds: u64,
+    /// The farthest any sphere lies from its place at the last rebuild, squared (m^2), as
+    /// last reported by [`SkinTracker::moved`]; unknown (so measured when asked) until then,
+    /// and after a restore.
+    #[serde(skip)]
+    farthest: Option<f64>,
 }
 
 impl SkinTracker {
@@ -23,6 +28,7 @@ impl SkinTracker {
             reference: Vec::new(),
             present: Vec::new(),
             rebuilds: 0,
+            farthest: None,
         }
     }
 
@@ -34,6 +40,17 @@ impl SkinTracker {
     /// Number of rebuilds so far.
     pub fn rebuilds(&self) -> u64 {
         self.rebuilds
+    }
+
+    /// The sphere positions at the last rebuild, m.
+    pub fn reference(&self) -> &[Vec3] {
+        &self.reference
+    }
+
+    /// Takes note of how far, squared (m^2), the farthest sphere now lies from its place at
+    /// the last rebuild ([`SphereSet::update_positions`] measures it as it places them).
+    pub fn moved(&mut self, farthest: f64) {
+        self.farthest = Some(farthest);
     }
 
     /// The walls present at the last rebuild.
@@ -54,22 +71,91 @@ impl SkinTracker {
             return true;
         }
         let limit = 0.25 * self.skin * self.skin;
-        let span = piece(spheres.len());
-        spheres
-            .position
-            .par_chunks(span)
-            .zip(self.reference.par_chunks(span))
-            .any(|(x, x0)| {
-                x.iter()
-                    .zip(x0)
-                    .any(|(x, x0)| (x - x0).norm_squared() > limit)
-            })
+        let farthest = self.farthest.unwrap_or_else(|| {
+            let span = piece(spheres.len());
+            spheres
+                .position
+                .par_chunks(span)
+                .zip(self.reference.par_chunks(span))
+                .map(|(x, x0)| {
+                    x.iter()
+                        .zip(x0)
+                        .map(|(x, x0)| (x - x0).norm_squared())
+                        .fold(0.0, f64::max)
+                })
+                .reduce(|| 0.0, f64::max)
+        });
+        farthest > limit
     }
 
     /// Records a rebuild at the current positions and time `t`.
     pub fn mark(&mut self, spheres: &SphereSet, walls: &[Wall], t: f64) {
         self.rebuilds += 1;
         self.reference.clone_from(&spheres.position);
+        self.farthest = Some(0.0);
         self.present = walls.iter().map(|w| w.is_present(t)).collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::body::BodySet;
+    use crate::math::Quat;
+
+    const SKIN: f64 = 0.003;
+
+    /// Two single-sphere bodies 0.1 m apart, placed, and a tracker marked at them.
+    fn two_spheres() -> (BodySet, SphereSet, SkinTracker) {
+        let mut bodies = BodySet::with_capacity(2);
+        let mut spheres = SphereSet::default();
+        for (i, x) in [0.0, 0.1].into_iter().enumerate() {
+            let at = Vec3::new(x, 0.0, 0.0);
+            let still = Vec3::zeros();
+            bodies.push(at, still, Quat::identity(), still, 1.0, Vec3::repeat(1e-4));
+            spheres.push(i as u32, Vec3::zeros(), 0.01, 0);
+        }
+        spheres.update_positions(&bodies, &[]);
+        let mut tracker = SkinTracker::new(SKIN);
+        tracker.mark(&spheres, &[], 0.0);
+        (bodies, spheres, tracker)
+    }
+
+    /// Moves body 1 by `dx` m along x from where it was marked and places the spheres,
+    /// telling the tracker how far they went.
+    fn move_second(
+        bodies: &mut BodySet,
+        spheres: &mut SphereSet,
+        tracker: &mut SkinTracker,
+        dx: f64,
+    ) {
+        bodies.position[1].x = 0.1 + dx;
+        let farthest = spheres.update_positions(bodies, tracker.reference());
+        tracker.moved(farthest);
+    }
+
+    #[test]
+    fn a_move_of_half_the_skin_makes_the_lists_stale() {
+        let (mut bodies, mut spheres, mut tracker) = two_spheres();
+        assert!(!tracker.is_stale(&spheres, &[], 0.0));
+        move_second(&mut bodies, &mut spheres, &mut tracker, 0.45 * SKIN);
+        assert!(!tracker.is_stale(&spheres, &[], 0.0));
+        move_second(&mut bodies, &mut spheres, &mut tracker, -0.55 * SKIN);
+        assert!(tracker.is_stale(&spheres, &[], 0.0));
+        tracker.mark(&spheres, &[], 0.0);
+        assert!(!tracker.is_stale(&spheres, &[], 0.0));
+    }
+
+    #[test]
+    fn a_restored_tracker_measures_the_moves_it_was_told_before_the_checkpoint() {
+        let (mut bodies, mut spheres, mut tracker) = two_spheres();
+        for (dx, stale) in [(0.45 * SKIN, false), (0.55 * SKIN, true)] {
+            move_second(&mut bodies, &mut spheres, &mut tracker, dx);
+            let json = serde_json::to_string(&tracker).unwrap();
+            let restored: SkinTracker = serde_json::from_str(&json).unwrap();
+            assert_eq!(restored.farthest, None, "not in the file");
+            assert_eq!(restored.is_stale(&spheres, &[], 0.0), stale, "moved {dx} m");
+            assert_eq!(tracker.is_stale(&spheres, &[], 0.0), stale, "moved {dx} m");
+        }
     }
 }

@@ -1,7 +1,6 @@
 //! First-order symplectic Euler, as ESyS-Particle (REFERENCE.md section 1): the velocity is
 //! kicked by the force of this step, then the position drifts with the new velocity.
 
-use super::rotation::free_rotation;
 use crate::body::BodySet;
 use crate::math::Vec3;
 use crate::parallel::piece;
@@ -24,12 +23,12 @@ pub fn integrate(
         orientation,
         angular_momentum,
         angular_velocity,
-        mass,
-        inertia,
-        symmetry_axis,
+        inverse_mass,
+        rotor,
         force,
         torque,
         frozen,
+        ..
     } = bodies;
     let span = piece(position.len());
     (
@@ -48,10 +47,10 @@ pub fn integrate(
                 if frozen[i] {
                     continue;
                 }
-                v[j] += (force[i] * mass[i].recip() + gravity) * dt;
+                v[j] += (force[i] * inverse_mass[i] + gravity) * dt;
                 x[j] += v[j] * dt;
                 l[j] += torque[i] * dt;
-                w[j] = free_rotation(&mut q[j], &l[j], &inertia[i], symmetry_axis[i], dt);
+                w[j] = rotor[i].turn(&mut q[j], &l[j], dt);
                 if first_bad.is_none() {
                     let speed2 = v[j].norm_squared();
                     if !(x[j].sum() + speed2 + w[j].sum()).is_finite() {

@@ -4,3 +4,4 @@ mod integrator;
 mod rotation;
 
 pub use integrator::integrate;
+pub use rotation::Rotor;

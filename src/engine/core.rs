@@ -31,6 +31,6 @@ pub fn flat_state(templates: &[BodyTemplate]) -> (BodySet, SphereSet) {
             spheres.push(i as u32, -half, g.sphere_radius(), t.material);
         }
     }
-    spheres.update_positions(&bodies);
+    spheres.update_positions(&bodies, &[]);
     (bodies, spheres)
 }

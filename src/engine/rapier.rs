@@ -106,7 +106,7 @@ impl RapierModel {
                 }
             }
         }
-        spheres.update_positions(&set);
+        spheres.update_positions(&set, &[]);
         (set, spheres)
     }
 

@@ -72,7 +72,13 @@ impl Domain {
     /// True when `p` lies inside (or on the boundary).
     #[inline]
     pub fn contains(&self, p: &Vec3) -> bool {
-        (0..3).all(|k| p[k] >= self.min[k] && p[k] <= self.max[k])
+        // Every bound is tested (`&`, not `&&`): no branch per coordinate.
+        (p.x >= self.min.x)
+            & (p.x <= self.max.x)
+            & (p.y >= self.min.y)
+            & (p.y <= self.max.y)
+            & (p.z >= self.min.z)
+            & (p.z <= self.max.z)
     }
 
     /// The box `pad` m wider on every side.

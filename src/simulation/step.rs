@@ -18,6 +18,7 @@ use crate::contact::law::{PairParams, Partner, Side};
 use crate::dynamics::integrate;
 use crate::energy::EnergySample;
 use crate::error::Error;
+use crate::math::Vec3;
 use crate::parallel::piece;
 use crate::scenario::EscapePolicy;
 use rayon::prelude::*;
@@ -67,7 +68,10 @@ impl Simulation {
         self.check_domain()?;
         let start = Instant::now();
         let bad = integrate(&mut self.bodies, &self.gravity, self.max_speed, self.dt);
-        self.spheres.update_positions(&self.bodies);
+        let moved = self
+            .spheres
+            .update_positions(&self.bodies, self.detector.tracker.reference());
+        self.detector.tracker.moved(moved);
         StageTimes::lap(&mut self.times.integrate, start);
         self.evaluated = None;
         self.step += 1;
@@ -132,17 +136,17 @@ impl Simulation {
     fn check_domain(&mut self) -> Result<(), Error> {
         let d = self.domain;
         let (position, frozen) = (&self.bodies.position, &self.bodies.frozen);
+        let escapes = |(x, frozen): (&Vec3, &bool)| !(*frozen | d.contains(x));
         let span = piece(position.len());
-        let outside: Vec<usize> = position
+        if !position
             .par_chunks(span)
-            .enumerate()
-            .flat_map_iter(|(c, x)| {
-                x.iter()
-                    .enumerate()
-                    .map(move |(j, x)| (c * span + j, x))
-                    .filter(|&(i, x)| !frozen[i] && !d.contains(x))
-                    .map(|(i, _)| i)
-            })
+            .zip(frozen.par_chunks(span))
+            .any(|(x, f)| x.iter().zip(f).any(escapes))
+        {
+            return Ok(());
+        }
+        let outside: Vec<usize> = (0..position.len())
+            .filter(|&i| escapes((&position[i], &frozen[i])))
             .collect();
         for i in outside {
             let p = self.bodies.position[i];
