@@ -4,7 +4,7 @@
 //! one; a checkpoint of another scenario is refused; a settling killed in its clump phase
 //! and started again writes the same tank.
 
-mod common;
+use crate::common;
 
 use common::summary_without_wall_clock;
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! the two-ball compound against REFERENCE.md section 2, and the clump's mass against the
 //! mass of the sphere it replaces.
 
-mod common;
+use crate::common;
 
 use common::{rel, single_body};
 use slitflow::body::ClumpGeometry;

@@ -1,6 +1,6 @@
 //! Same scenario and seed twice: identical results, bit for bit (engine issue, test 7).
 
-mod common;
+use crate::common;
 
 use slitflow::run::{run, RunOptions};
 use slitflow::scenario::{parse_str, COLUMN_COLLAPSE};

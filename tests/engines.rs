@@ -2,7 +2,7 @@
 //! to 1e-9 relative at every step, and a chaotic collapse agrees in its statistics within the
 //! repository's tolerance table.
 
-mod common;
+use crate::common;
 
 use common::{column, paper_materials, scenario};
 use slitflow::compare::{compare, Tolerances, DEFAULT_TOLERANCES};

@@ -5,7 +5,7 @@
 //! Regression pinned here: a grain bouncing off a closed dam touches it for under one
 //! measurement interval, so the front's arrival is read within `arrival_gap` of the face.
 
-mod common;
+use crate::common;
 
 use slitflow::checkpoint::Checkpoint;
 use slitflow::compare::{compare, Row, ToleranceKind, Tolerances, FLUME_TOLERANCES};

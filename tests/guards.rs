@@ -4,7 +4,7 @@
 //! and the run goes on. The default speed limit: five free-fall speeds over the domain's
 //! height, or five times the fastest body at the start.
 
-mod common;
+use crate::common;
 
 use common::{paper_materials, plane, scenario};
 use slitflow::error::Error;

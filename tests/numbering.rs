@@ -2,7 +2,7 @@
 //! changes the order of the sums and nothing else, and what is read out is in the
 //! scenario's numbering.
 
-mod common;
+use crate::common;
 
 use slitflow::scenario::{parse_str, EngineKind, Scenario, COLUMN_COLLAPSE};
 use slitflow::simulation::Simulation;

@@ -1,7 +1,7 @@
 //! The recording of a run (`recording.rrd`), read back with rerun's decoder, and the figures
 //! of `slitflow plot`: what they show is what the run computed.
 
-mod common;
+use crate::common;
 
 use common::{column, png_size, recording, scenario};
 use slitflow::plot::{plot, Columns, SIZE};

@@ -2,7 +2,7 @@
 //! kinetic energy and angular momentum conserved to 1e-6 over 1e5 steps, while the angular
 //! velocity itself wanders (the body tumbles).
 
-mod common;
+use crate::common;
 
 use common::{rel, single_body};
 use slitflow::body::BodySet;

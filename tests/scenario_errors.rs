@@ -1,7 +1,7 @@
 //! Bad scenario input gives a clear error naming the file, the field path and the reason
 //! (engine issue: one test per kind of bad input).
 
-mod common;
+use crate::common;
 
 use slitflow::scenario::{parse_str, ScenarioError, COLUMN_COLLAPSE};
 
