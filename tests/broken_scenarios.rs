@@ -5,9 +5,7 @@
 //! shipped and broken scenario at the parser: each must parse or be refused, never panic,
 //! and one that parses must print back (as `slitflow check` does) to the same scenario.
 
-use crate::common;
-
-use common::toml_files;
+use crate::common::toml_files;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::path::Path;

@@ -2,9 +2,7 @@
 //! the two-ball compound against REFERENCE.md section 2, and the clump's mass against the
 //! mass of the sphere it replaces.
 
-use crate::common;
-
-use common::{rel, single_body};
+use crate::common::{rel, single_body};
 use slitflow::body::ClumpGeometry;
 use slitflow::simulation::Simulation;
 use std::f64::consts::PI;

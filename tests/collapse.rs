@@ -2,9 +2,7 @@
 //! issue, test 5): the energy budget closes to 1 % of E_0 at every output time, and a settled
 //! bed then stays at rest: no energy gain, no creep.
 
-use crate::common;
-
-use common::{column, scenario};
+use crate::common::{column, scenario};
 use slitflow::run::{run, RunOptions};
 
 #[test]

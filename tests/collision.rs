@@ -2,9 +2,7 @@
 //! restitution e = exp(-pi z / sqrt(1 - z^2)) and contact duration
 //! t_c = pi / (omega_0 sqrt(1 - z^2)) (engine issue, test 1).
 
-use crate::common;
-
-use common::{paper_materials, rel, scenario};
+use crate::common::{paper_materials, rel, scenario};
 use slitflow::simulation::Simulation;
 use std::f64::consts::PI;
 

@@ -1,9 +1,7 @@
 //! Without dissipation the total energy is conserved (engine issue, test 4): 1000 spheres
 //! falling and bouncing in a box with beta = 0 and mu = 0.
 
-use crate::common;
-
-use common::{box_walls, paper_materials, scenario};
+use crate::common::{box_walls, paper_materials, scenario};
 use slitflow::simulation::Simulation;
 
 #[test]

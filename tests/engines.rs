@@ -2,9 +2,7 @@
 //! to 1e-9 relative at every step, and a chaotic collapse agrees in its statistics within the
 //! repository's tolerance table.
 
-use crate::common;
-
-use common::{column, paper_materials, scenario};
+use crate::common::{column, paper_materials, scenario};
 use slitflow::compare::{compare, Tolerances, DEFAULT_TOLERANCES};
 use slitflow::math::Vec3;
 use slitflow::run::{run, RunOptions};

@@ -1,9 +1,7 @@
 //! Rolling and sliding on an incline (engine issue, test 2). The incline is the plane z = 0
 //! with gravity tilted by theta, so "down the slope" is +x.
 
-use crate::common;
-
-use common::{paper_materials, rel, scenario};
+use crate::common::{paper_materials, rel, scenario};
 use slitflow::simulation::Simulation;
 use std::f64::consts::PI;
 

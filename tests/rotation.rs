@@ -2,9 +2,7 @@
 //! kinetic energy and angular momentum conserved to 1e-6 over 1e5 steps, while the angular
 //! velocity itself wanders (the body tumbles).
 
-use crate::common;
-
-use common::{rel, single_body};
+use crate::common::{rel, single_body};
 use slitflow::body::BodySet;
 use slitflow::math::Vec3;
 use slitflow::simulation::Simulation;

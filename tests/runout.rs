@@ -1,9 +1,7 @@
 //! The runout of a deposit: the leading edge along +x of the body at which the mass ahead
 //! reaches the fraction, a clump's edge being the far side of its leading sphere.
 
-use crate::common;
-
-use common::{paper_materials, scenario};
+use crate::common::{paper_materials, scenario};
 use slitflow::measure::runout::runout;
 use slitflow::simulation::Simulation;
 

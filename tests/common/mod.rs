@@ -1,5 +1,4 @@
 //! Shared helpers of the integration tests.
-#![allow(dead_code)]
 
 use slitflow::scenario::{parse_str, Scenario};
 
