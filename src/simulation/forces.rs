@@ -8,7 +8,7 @@
 //! pieces start at whole chunks): any number of threads, and any cut, gives the same bits.
 //! On one thread it is one piece and nothing is shared.
 
-use super::Simulation;
+use super::{Simulation, StageTimes};
 use crate::body::BodySet;
 use crate::contact::incidence::Incidence;
 use crate::contact::kernel::{sphere_sphere, ContactGeometry};
@@ -19,6 +19,7 @@ use crate::math::Vec3;
 use crate::parallel::{add_in_order, CHUNK};
 use rayon::prelude::*;
 use std::ops::Range;
+use std::time::Instant;
 
 /// The force of one candidate pair this step (zero when it does not touch).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -154,6 +155,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         pair_forces,
         wall_forces,
         dt,
+        times,
         ..
     } = sim;
     let (spheres, walls, dt) = (&*spheres, &*walls, *dt);
@@ -229,6 +231,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
             )
         })
         .collect();
+    let start = Instant::now();
     gather_shared(
         force,
         torque,
@@ -238,6 +241,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         pair_forces,
         wall_forces,
     );
+    StageTimes::lap(&mut times.shared, start);
     let (spheres_totals, walls_totals): (Vec<_>, Vec<_>) = partials.into_iter().unzip();
     let pp = add_in_order(spheres_totals.into_iter().flatten());
     let pc = add_in_order(walls_totals.into_iter().flatten());

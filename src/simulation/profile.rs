@@ -15,6 +15,9 @@ pub struct StageTimes {
     pub lists: Duration,
     /// Stage 2: contact forces and their gathering onto bodies.
     pub forces: Duration,
+    /// Of stage 2: the forces of the bodies shared between the threads' pieces, summed from
+    /// their pairs' stored forces once every piece is done.
+    pub shared: Duration,
     /// Stage 3: energy samples.
     pub measure: Duration,
     /// Stage 4: integration and sphere placement.
@@ -37,19 +40,19 @@ impl StageTimes {
 impl fmt::Display for StageTimes {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let total = self.total().as_secs_f64().max(1e-12);
-        for (name, d) in [
-            ("detect", self.detect),
-            ("forces", self.forces),
-            ("measure", self.measure),
-            ("integrate", self.integrate),
+        let detect = [("search", self.search), ("lists", self.lists)];
+        let forces = [("shared", self.shared)];
+        for (name, d, parts) in [
+            ("detect", self.detect, &detect[..]),
+            ("forces", self.forces, &forces[..]),
+            ("measure", self.measure, &[]),
+            ("integrate", self.integrate, &[]),
         ] {
             let s = d.as_secs_f64();
             writeln!(f, "  {name:<10} {s:9.3} s  {:5.1} %", 100.0 * s / total)?;
-            if name == "detect" {
-                for (part, d) in [("search", self.search), ("lists", self.lists)] {
-                    let s = d.as_secs_f64();
-                    writeln!(f, "    {part:<8} {s:9.3} s  {:5.1} %", 100.0 * s / total)?;
-                }
+            for (part, d) in parts {
+                let s = d.as_secs_f64();
+                writeln!(f, "    {part:<8} {s:9.3} s  {:5.1} %", 100.0 * s / total)?;
             }
         }
         Ok(())
