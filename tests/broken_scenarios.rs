@@ -5,7 +5,7 @@
 //! shipped and broken scenario at the parser: each must parse or be refused, never panic,
 //! and one that parses must print back (as `slitflow check` does) to the same scenario.
 
-use crate::common::toml_files;
+use crate::common::{scratch, toml_files};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::path::Path;
@@ -23,7 +23,7 @@ fn header<'a>(text: &'a str, key: &str) -> Option<&'a str> {
 fn every_broken_file_is_refused_with_its_field_and_reason() {
     let files = toml_files(Path::new("tests/broken"));
     assert!(files.len() >= 25, "the corpus has shrunk: {files:?}");
-    let out = std::env::temp_dir().join(format!("slitflow-broken-{}", std::process::id()));
+    let out = scratch("broken");
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
         let field = header(&text, "expect-field")

@@ -37,9 +37,7 @@ fn run_into(out: &Path, more: &[&str]) -> Command {
 }
 
 fn folder(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("slitflow-ckpt-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&dir).ok();
-    dir
+    common::scratch(&format!("ckpt-{name}"))
 }
 
 fn finished(out: Output) -> Output {
@@ -111,7 +109,6 @@ fn a_run_killed_and_resumed_ends_with_the_same_bits() {
 
     // A copy whose newest checkpoint is cut short: the older one is taken instead.
     let damaged = folder("damaged");
-    std::fs::create_dir_all(&damaged).unwrap();
     let mut newest = (0, PathBuf::new());
     for slot in ["checkpoint-a.bin", "checkpoint-b.bin"] {
         std::fs::copy(part.join(slot), damaged.join(slot)).unwrap();
@@ -260,7 +257,6 @@ fn settle_into(tank: &Path) -> Command {
 #[test]
 fn a_settling_killed_in_its_clump_phase_and_resumed_settles_the_same_tank() {
     let dir = folder("settle");
-    std::fs::create_dir_all(&dir).unwrap();
     let whole = dir.join("whole.json");
     finished(settle_into(&whole).output().unwrap());
 

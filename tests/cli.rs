@@ -11,9 +11,7 @@ fn slitflow(args: &[&str]) -> std::process::Output {
 }
 
 fn temp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("slitflow-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::scratch(&format!("cli-{name}"))
 }
 
 /// The default scenario shortened to `duration` s, written to a file in `dir`.

@@ -200,7 +200,7 @@ fn quick_column(name: &str, dir: &std::path::Path) -> ColumnResults {
 
 #[test]
 fn quick_columns_come_to_rest_and_spheres_spread_flatter_than_clumps() {
-    let dir = std::env::temp_dir().join(format!("slitflow-column-{}", std::process::id()));
+    let dir = crate::common::scratch("column");
     // Both at once, one thread each (the results do not depend on the thread count).
     let results: Vec<ColumnResults> = std::thread::scope(|scope| {
         let runs: Vec<_> = ["column-a1", "column-a3"]

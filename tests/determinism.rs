@@ -9,7 +9,7 @@ use slitflow::scenario::{parse_str, COLUMN_COLLAPSE};
 fn same_scenario_and_seed_give_identical_summaries() {
     let text = COLUMN_COLLAPSE.replace("duration = 1.5", "duration = 0.05");
     let s = parse_str(&text, "<test>").unwrap();
-    let dir = std::env::temp_dir().join(format!("slitflow-determinism-{}", std::process::id()));
+    let dir = common::scratch("determinism");
     let read = |sub: &str| {
         let out = dir.join(sub);
         common::run_into(&s, &out);

@@ -2,7 +2,7 @@
 //! to 1e-9 relative at every step, and a chaotic collapse agrees in its statistics within the
 //! repository's tolerance table.
 
-use crate::common::{column, paper_materials, scenario};
+use crate::common::{column, paper_materials, scenario, scratch};
 use slitflow::compare::{compare, Tolerances, DEFAULT_TOLERANCES};
 use slitflow::math::Vec3;
 use slitflow::run::{run, RunOptions};
@@ -217,7 +217,7 @@ fn collapse(engine: EngineKind, dir: &std::path::Path) {
 
 #[test]
 fn collapse_statistics_agree_between_engines() {
-    let dir = std::env::temp_dir().join(format!("slitflow-engines-{}", std::process::id()));
+    let dir = scratch("engines");
     let (a, b) = (dir.join("rapier"), dir.join("core"));
     collapse(EngineKind::Rapier, &a);
     collapse(EngineKind::Core, &b);

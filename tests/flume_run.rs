@@ -72,9 +72,7 @@ fn moving_upstream_of_the_section(
 
 /// A folder of this test process.
 fn folder(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("slitflow-flume-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch(&format!("flume-{name}"))
 }
 
 /// The quick case's tank, settled once for every test of this file.

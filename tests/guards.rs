@@ -52,7 +52,7 @@ material = "grain"
 
 #[test]
 fn a_body_leaving_the_domain_stops_the_run_naming_it() {
-    let dir = std::env::temp_dir().join(format!("slitflow-escape-{}", std::process::id()));
+    let dir = common::scratch("escape");
     let options = RunOptions {
         out_dir: Some(dir.clone()),
         ..RunOptions::default()

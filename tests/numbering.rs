@@ -67,7 +67,7 @@ fn follows_as_closely(mut never: Simulation, mut often: Simulation) {
 /// the masses, in order, of the run that never renumbers.
 #[test]
 fn a_renumbered_run_writes_its_bodies_in_the_scenario_numbering() {
-    let dir = std::env::temp_dir().join(format!("slitflow-numbering-{}", std::process::id()));
+    let dir = common::scratch("numbering");
     let masses = |interval: f64, name: &str| {
         let mut s = collapse(interval);
         s.simulation.duration = 0.05;

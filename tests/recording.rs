@@ -9,7 +9,7 @@ use slitflow::run::{run, RunOptions};
 
 #[test]
 fn recording_holds_the_frames_scalars_and_geometry_of_the_run() {
-    let dir = std::env::temp_dir().join(format!("slitflow-recording-{}", std::process::id()));
+    let dir = common::scratch("recording");
     let mut s = scenario(&column(0.6, 0.2));
     s.output.record_interval = 0.01;
     let outcome = run(
@@ -104,7 +104,7 @@ fn recording_holds_the_frames_scalars_and_geometry_of_the_run() {
 
 #[test]
 fn a_run_without_record_writes_no_recording() {
-    let dir = std::env::temp_dir().join(format!("slitflow-no-recording-{}", std::process::id()));
+    let dir = common::scratch("no-recording");
     let mut s = scenario(&column(0.31, 0.001));
     s.output.record_interval = 1e-4;
     common::run_into(&s, &dir);

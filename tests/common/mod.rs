@@ -1,6 +1,23 @@
 //! Shared helpers of the integration tests.
 
 use slitflow::scenario::{parse_str, Scenario};
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+/// A fresh, empty folder for one test's files: `slitflow-<name>-<pid>` in the system's
+/// temporary folder, emptied first if an earlier run left it. Every test runs in one process
+/// (`tests/main.rs`), so only the name tells two tests' folders apart: a name asked for twice
+/// panics.
+pub fn scratch(name: &str) -> PathBuf {
+    static TAKEN: Mutex<BTreeSet<String>> = Mutex::new(BTreeSet::new());
+    let fresh = TAKEN.lock().unwrap().insert(name.to_string());
+    assert!(fresh, "the scratch folder {name} is taken by another test");
+    let dir = std::env::temp_dir().join(format!("slitflow-{name}-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
 
 /// Materials of the paper (Table 1) and a pair table: `grain` against itself with friction
 /// `mu_pp` and damping `beta`, against `wall` with `mu_pw` and the same damping.
