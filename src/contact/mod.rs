@@ -2,6 +2,7 @@
 //! turns them into forces ([`law`]), and the lists of candidate pairs with their history
 //! ([`ContactList`]).
 
+pub mod balance;
 pub mod incidence;
 pub mod kernel;
 pub mod law;

@@ -6,7 +6,8 @@
 //! body touched by pairs of two pieces is *shared* and sums its pairs' stored forces
 //! afterwards, in pair order. Either way every body adds its sphere pairs in pair order, then
 //! its wall pairs: one thread or many, and any cut, give the same bits. On one thread nothing
-//! is shared.
+//! is shared. Each piece's share of the work is given by the threads' measured paces
+//! ([`super::balance::Balance`]).
 
 use super::ContactList;
 use crate::math::Vec3;
@@ -34,6 +35,8 @@ pub struct Partition {
     shared: Vec<bool>,
     /// The shared bodies, ascending.
     shared_bodies: Vec<usize>,
+    /// The work of each piece's bodies, in the units of [`BODY_WORK`] and [`TOUCHING_WORK`].
+    work: Vec<f64>,
 }
 
 /// The pairs and bodies of one piece.
@@ -49,16 +52,18 @@ pub struct Piece {
 
 impl Partition {
     /// Cuts `bodies` bodies and the candidate lists (pairs of spheres owned by `owner`)
-    /// among the threads of the current pool.
+    /// among the threads of the current pool, piece k taking about `shares(pieces)[k]` of
+    /// the work (the shares sum to 1).
     pub fn new(
         bodies: usize,
         owner: &[u32],
-        sphere_list: &ContactList,
-        wall_list: &ContactList,
+        (sphere_list, wall_list): (&ContactList, &ContactList),
+        shares: impl FnOnce(usize) -> Vec<f64>,
     ) -> Self {
         let (sphere_pairs, wall_pairs) = (&sphere_list.pairs[..], &wall_list.pairs[..]);
         let body = |s: u32| owner[s as usize] as usize;
         let pieces = rayon::current_num_threads().min(bodies).max(1);
+        let shares = shares(pieces);
         let mut work = vec![BODY_WORK; bodies];
         for list in [sphere_list, wall_list] {
             for (&(s, _), h) in list.pairs.iter().zip(&list.history) {
@@ -68,9 +73,10 @@ impl Partition {
         }
         let total: f64 = work.iter().sum();
         let mut body_cuts = vec![0];
-        let mut done = 0.0;
+        let (mut done, mut due) = (0.0, total * shares[0]);
         for (b, w) in work.iter().enumerate() {
-            if done >= total * body_cuts.len() as f64 / pieces as f64 && body_cuts.len() < pieces {
+            if done >= due && body_cuts.len() < pieces {
+                due += total * shares[body_cuts.len()];
                 body_cuts.push(b);
             }
             done += w;
@@ -104,11 +110,15 @@ impl Partition {
         mark(wall_pairs, &wall_cuts, false);
         Self {
             threads: rayon::current_num_threads(),
-            bodies: body_cuts,
             sphere_pairs: sphere_cuts,
             wall_pairs: wall_cuts,
             shared_bodies: (0..bodies).filter(|&b| shared[b]).collect(),
             shared,
+            work: body_cuts
+                .windows(2)
+                .map(|c| work[c[0]..c[1]].iter().sum())
+                .collect(),
+            bodies: body_cuts,
         }
     }
 
@@ -135,6 +145,11 @@ impl Partition {
     pub fn shared_bodies(&self) -> &[usize] {
         &self.shared_bodies
     }
+
+    /// The work of each piece, in the units of the work model.
+    pub fn work(&self) -> &[f64] {
+        &self.work
+    }
 }
 
 #[cfg(test)]
@@ -149,12 +164,18 @@ mod tests {
         l
     }
 
+    /// Equal shares for `n` pieces.
+    fn even(n: usize) -> Vec<f64> {
+        vec![1.0 / n as f64; n]
+    }
+
     #[test]
     fn one_thread_shares_nothing() {
         let owner: Vec<u32> = (0..10).collect();
         let (pairs, walls) = (list(vec![(0, 9), (1, 2), (3, 8)]), list(vec![(4, 0)]));
-        let p = crate::parallel::with_threads(1, || Partition::new(10, &owner, &pairs, &walls))
-            .unwrap();
+        let p =
+            crate::parallel::with_threads(1, || Partition::new(10, &owner, (&pairs, &walls), even))
+                .unwrap();
         assert!(p.shared_bodies().is_empty());
         let pieces: Vec<Piece> = p.pieces().collect();
         assert_eq!(
@@ -172,8 +193,10 @@ mod tests {
         let owner: Vec<u32> = (0..600).collect();
         let chain = list((0..599).map(|i| (i, i + 1)).collect());
         let walls = list(vec![(0, 0), (100, 0), (511, 0), (513, 0)]);
-        let p = crate::parallel::with_threads(2, || Partition::new(600, &owner, &chain, &walls))
-            .unwrap();
+        let p = crate::parallel::with_threads(2, || {
+            Partition::new(600, &owner, (&chain, &walls), even)
+        })
+        .unwrap();
         let pieces: Vec<Piece> = p.pieces().collect();
         // Each body integrates (0.7) and owns one pair (1), bodies 0 and 100 also a wall
         // pair: of the work of 1023, half (511.5) is done by body 300 (512; 510.3 by 299);
@@ -189,5 +212,29 @@ mod tests {
         let mut shared = vec![0, 100];
         shared.extend(256..300);
         assert_eq!(p.shared_bodies(), &shared[..]);
+    }
+
+    #[test]
+    fn a_piece_takes_its_share_of_the_work() {
+        let owner: Vec<u32> = (0..1000).collect();
+        let chain = list((0..999).map(|i| (i, i + 1)).collect());
+        let walls = list(Vec::new());
+        let p = crate::parallel::with_threads(2, || {
+            Partition::new(1000, &owner, (&chain, &walls), |_| vec![0.75, 0.25])
+        })
+        .unwrap();
+        // Each body's work is 1.7 (0.7 and its pair), the last's 0.7: three quarters of 1699
+        // (1274.25) are done by body 750 (1275.0 by 750, 1273.3 by 749).
+        let pieces: Vec<Piece> = p.pieces().collect();
+        assert_eq!(pieces[0].bodies, 0..750);
+        assert_eq!(pieces[1].bodies, 750..1000);
+        assert_eq!(
+            pieces[0].sphere_pairs,
+            0..512,
+            "cut at the whole chunk below pair 750"
+        );
+        let work = p.work();
+        assert!((work[0] - 750.0 * 1.7).abs() < 1e-9, "{work:?}");
+        assert!((work[0] + work[1] - 1699.0).abs() < 1e-9, "{work:?}");
     }
 }

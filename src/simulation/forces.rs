@@ -6,7 +6,9 @@
 //! afterwards ([`Incidence`]). Every body adds its sphere-sphere pairs in pair order, then
 //! its sphere-wall pairs, and the energy totals are added chunk by chunk in chunk order (the
 //! pieces start at whole chunks): any number of threads, and any cut, gives the same bits.
-//! On one thread it is one piece and nothing is shared.
+//! On one thread it is one piece and nothing is shared. Each piece's pass is timed, and the
+//! pass is cut again when the threads' paces drift apart
+//! ([`crate::contact::balance::Balance`]).
 
 use super::{Simulation, StageTimes};
 use crate::body::BodySet;
@@ -152,6 +154,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         wall_contacts,
         incidence,
         partition,
+        balance,
         pair_forces,
         wall_forces,
         dt,
@@ -194,8 +197,14 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         motion,
         dt,
     };
-    if !partition.fits(force.len()) {
-        *partition = Partition::new(force.len(), &spheres.body, sphere_contacts, wall_contacts);
+    if balance.rebalance() || !partition.fits(force.len()) {
+        *partition = Partition::new(
+            force.len(),
+            &spheres.body,
+            (sphere_contacts, wall_contacts),
+            |pieces| balance.shares(pieces),
+        );
+        balance.start(partition.work().to_vec());
     }
     pair_forces.resize(sphere_contacts.len(), PairForce::default());
     wall_forces.resize(wall_contacts.len(), PairForce::default());
@@ -209,13 +218,14 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
     let wall_parts = parts(&mut wall_contacts.history, wall_forces, &wall_ranges);
     let sphere_list = (&sphere_contacts.pairs[..], &sphere_contacts.params[..]);
     let wall_list = (&wall_contacts.pairs[..], &wall_contacts.params[..]);
-    let partials: Vec<(Vec<Totals>, Vec<Totals>)> = pieces
+    let (partials, seconds): (Vec<_>, Vec<f64>) = pieces
         .into_par_iter()
         .zip(forces)
         .zip(torques)
         .zip(sphere_parts)
         .zip(wall_parts)
         .map(|((((piece, force), torque), sp), wp)| {
+            let start = Instant::now();
             force.iter_mut().for_each(|f| *f = Vec3::zeros());
             torque.iter_mut().for_each(|t| *t = Vec3::zeros());
             let mut own = Own {
@@ -225,12 +235,14 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
                 position: motion.position,
                 shared: partition.shared(),
             };
-            (
+            let totals = (
                 piece_pass(sphere_list, sp, &pairs, &mut own),
                 piece_pass(wall_list, wp, &wall_pairs, &mut own),
-            )
+            );
+            (totals, start.elapsed().as_secs_f64())
         })
-        .collect();
+        .unzip();
+    balance.record(seconds);
     let start = Instant::now();
     gather_shared(
         force,

@@ -13,6 +13,7 @@ pub use state::SimState;
 
 use crate::assembly;
 use crate::body::{BodySet, BodyTemplate, SphereSet};
+use crate::contact::balance::Balance;
 use crate::contact::incidence::Incidence;
 use crate::contact::partition::Partition;
 use crate::contact::ContactList;
@@ -83,6 +84,7 @@ pub struct Simulation {
     pub times: StageTimes,
     incidence: Incidence,
     partition: Partition,
+    balance: Balance,
     pair_forces: Vec<PairForce>,
     wall_forces: Vec<PairForce>,
     detector: Detector,
@@ -160,6 +162,7 @@ impl Simulation {
             times: StageTimes::default(),
             incidence: Incidence::default(),
             partition: Partition::default(),
+            balance: Balance::default(),
             pair_forces: Vec::new(),
             wall_forces: Vec::new(),
             detector: Detector {
