@@ -25,8 +25,6 @@ pub struct Balance {
     /// Pace of each piece's thread, work units per second over the mean of them; empty
     /// until measured (every thread alike).
     pace: Vec<f64>,
-    /// Work of each piece of the current cut, in the units of the partition's work model.
-    work: Vec<f64>,
     /// Wall-clock time each piece took over the window's passes, s.
     busy: Vec<f64>,
     /// Passes of the window so far.
@@ -47,10 +45,9 @@ impl Balance {
         pace.iter().map(|p| p / total).collect()
     }
 
-    /// Starts timing a new cut whose pieces hold `work` (work-model units).
-    pub fn start(&mut self, work: Vec<f64>) {
-        self.busy = vec![0.0; work.len()];
-        self.work = work;
+    /// Starts timing a new cut of `pieces` pieces.
+    pub fn start(&mut self, pieces: usize) {
+        self.busy = vec![0.0; pieces];
         self.passes = 0;
     }
 
@@ -62,23 +59,23 @@ impl Balance {
         self.passes += 1;
     }
 
-    /// At the end of a window: measures the paces afresh, starts the next window and
-    /// returns true when the pieces' times differed by more than [`TOLERANCE`], so that the
-    /// pass should be cut again by [`Balance::shares`]. False within a window, and on one
-    /// piece.
-    pub fn rebalance(&mut self) -> bool {
-        if self.busy.len() < 2 || self.passes < WINDOW || self.busy.iter().any(|&b| b <= 0.0) {
+    /// At the end of a window: measures the paces afresh from the `work` of each piece of
+    /// the current cut (work-model units, [`super::partition::Partition::work`]), starts the
+    /// next window and returns true when the pieces' times differed by more than
+    /// [`TOLERANCE`], so that the pass should be cut again by [`Balance::shares`]. False
+    /// within a window, on one piece, and for a cut other than the one timed.
+    pub fn rebalance(&mut self, work: &[f64]) -> bool {
+        if self.busy.len() < 2
+            || self.busy.len() != work.len()
+            || self.passes < WINDOW
+            || self.busy.iter().any(|&b| b <= 0.0)
+        {
             return false;
         }
         let n = self.busy.len() as f64;
         let mean_busy = self.busy.iter().sum::<f64>() / n;
         let slowest = self.busy.iter().copied().fold(0.0, f64::max);
-        let measured: Vec<f64> = self
-            .work
-            .iter()
-            .zip(&self.busy)
-            .map(|(w, b)| w / b)
-            .collect();
+        let measured: Vec<f64> = work.iter().zip(&self.busy).map(|(w, b)| w / b).collect();
         let mean_pace = measured.iter().sum::<f64>() / n;
         self.pace = measured
             .iter()
@@ -97,13 +94,14 @@ mod tests {
     /// A balance whose two pieces of equal work took `a` and `b` seconds in every pass of
     /// a window.
     fn measured(a: f64, b: f64) -> (Balance, bool) {
+        let work = [100.0, 100.0];
         let mut balance = Balance::default();
-        balance.start(vec![100.0, 100.0]);
+        balance.start(work.len());
         for _ in 0..WINDOW {
-            assert!(!balance.rebalance(), "judged within the window");
+            assert!(!balance.rebalance(&work), "judged within the window");
             balance.record([a, b]);
         }
-        let again = balance.rebalance();
+        let again = balance.rebalance(&work);
         (balance, again)
     }
 

@@ -197,14 +197,14 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         motion,
         dt,
     };
-    if balance.rebalance() || !partition.fits(force.len()) {
+    if balance.rebalance(partition.work()) || !partition.fits(force.len()) {
         *partition = Partition::new(
             force.len(),
             &spheres.body,
             (sphere_contacts, wall_contacts),
             |pieces| balance.shares(pieces),
         );
-        balance.start(partition.work().to_vec());
+        balance.start(partition.work().len());
     }
     pair_forces.resize(sphere_contacts.len(), PairForce::default());
     wall_forces.resize(wall_contacts.len(), PairForce::default());
@@ -414,5 +414,58 @@ fn gather_shared(
         }
         force[b] = fs;
         torque[b] = ts;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::contact::balance::WINDOW;
+    use crate::math::Vec3;
+    use crate::scenario::{parse_str, COLUMN_COLLAPSE};
+    use crate::simulation::Simulation;
+
+    /// The state of the default column after `steps` steps on `threads` threads, and the
+    /// first body of the second piece of each cut it was given. With `slowed`, every 500
+    /// steps a window of passes is booked in which one thread (the first, then the second)
+    /// took three times as long as the other, so that the next pass is cut again by those
+    /// paces, wherever the clock would have put the cut.
+    fn column(threads: usize, steps: u64, slowed: bool) -> (Vec<Vec3>, Vec<Vec3>, Vec<usize>) {
+        let s = parse_str(COLUMN_COLLAPSE, "<test>").unwrap();
+        crate::parallel::with_threads(threads, || {
+            let mut sim = Simulation::new(&s);
+            let mut cuts = Vec::new();
+            for step in 0..steps {
+                if slowed && step % 500 == 499 {
+                    let slow = [[3e-3, 1e-3], [1e-3, 3e-3]][(step / 500 % 2) as usize];
+                    sim.balance.start(2);
+                    (0..WINDOW).for_each(|_| sim.balance.record(slow));
+                }
+                sim.integrate().unwrap();
+                let second = sim.partition.pieces().nth(1).map(|p| p.bodies.start);
+                if cuts.last() != second.as_ref() {
+                    cuts.extend(second);
+                }
+            }
+            (
+                sim.bodies.position.clone(),
+                sim.bodies.angular_momentum.clone(),
+                cuts,
+            )
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn a_cut_changed_mid_run_changes_no_bit() {
+        let steps = 6000;
+        let (x1, l1, _) = column(1, steps, false);
+        let (x2, l2, cuts) = column(2, steps, true);
+        // Cut at first by the work model, then twice per 1000 steps by the booked paces,
+        // each thread slowed in turn: the cut moves both ways.
+        assert!(cuts.len() >= 12, "cuts {cuts:?}");
+        let (low, high) = (cuts.iter().min().unwrap(), cuts.iter().max().unwrap());
+        assert!(high - low > 100, "the cut hardly moved: {cuts:?}");
+        assert_eq!(x1, x2, "positions differ");
+        assert_eq!(l1, l2, "angular momenta differ");
     }
 }
