@@ -64,7 +64,6 @@ fn every_broken_file_is_refused_with_its_field_and_reason() {
             "{name}: a refused scenario wrote outputs"
         );
     }
-    std::fs::remove_dir_all(&out).ok();
 }
 
 /// Values a number or string of a scenario is replaced by.

@@ -36,7 +36,7 @@ fn run_into(out: &Path, more: &[&str]) -> Command {
     c
 }
 
-fn folder(name: &str) -> PathBuf {
+fn folder(name: &str) -> common::Scratch {
     common::scratch(&format!("ckpt-{name}"))
 }
 
@@ -83,7 +83,7 @@ fn assert_same_outputs(dir: &Path, reference: &Path) {
 
 /// The run that never stopped, once for both tests.
 fn reference() -> &'static Path {
-    static REFERENCE: OnceLock<PathBuf> = OnceLock::new();
+    static REFERENCE: OnceLock<common::Scratch> = OnceLock::new();
     REFERENCE.get_or_init(|| {
         let out = folder("reference");
         finished(run_into(&out, &["--no-record"]).output().unwrap());

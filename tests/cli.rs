@@ -10,7 +10,7 @@ fn slitflow(args: &[&str]) -> std::process::Output {
         .expect("the binary runs")
 }
 
-fn temp(name: &str) -> std::path::PathBuf {
+fn temp(name: &str) -> crate::common::Scratch {
     crate::common::scratch(&format!("cli-{name}"))
 }
 
@@ -73,7 +73,6 @@ fn run_writes_a_summary_with_provenance_and_energy() {
         bodies.lines().filter(|l| !l.starts_with('#')).count(),
         1 + 672
     );
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -87,7 +86,6 @@ fn check_prints_the_scenario_with_defaults() {
     assert_eq!(reparsed.detection.skin, 0.003);
     assert!(printed.contains("max_dt_over_tc"));
     assert!(String::from_utf8_lossy(&o.stderr).contains("dt / t_c"));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -112,7 +110,6 @@ fn bad_scenario_exits_with_2_and_names_the_field() {
         "{err}"
     );
     assert!(!err.contains("panicked"), "{err}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -138,7 +135,6 @@ fn a_time_step_above_a_fifth_of_the_contact_is_refused() {
     assert!(slitflow(&["check", path.to_str().unwrap()])
         .status
         .success());
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -157,7 +153,6 @@ fn bench_prints_json() {
     assert_eq!(r["steps"], 200);
     assert_eq!(r["settle_steps"], 15000);
     assert!(r["contacts"].as_u64().unwrap() > 0);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// Runs `scenario` into `out` with extra arguments.
@@ -240,7 +235,6 @@ fn compare_accepts_the_two_engines_and_refuses_another_assembly() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("summary.json"));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A scenario of two spheres (no gravity) with the second's `x` and `velocity`.
@@ -289,7 +283,6 @@ fn an_overlap_too_deep_stops_the_run_and_keeps_its_outputs() {
     );
     assert!(err.contains(&format!("step {step}")), "{err}");
     assert!(summary["stop_reason"].as_str().unwrap().contains("overlap"));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -305,7 +298,6 @@ fn a_body_too_fast_stops_the_run() {
     );
     assert!(summary["stop_reason"].as_str().unwrap().contains("speed"));
     assert_eq!(summary["steps"], 1);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -364,7 +356,6 @@ fn set_overrides_a_field_validates_it_and_is_recorded() {
             "{set}: {err}"
         );
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -427,7 +418,6 @@ fn sweep_runs_every_case_and_tabulates_them() {
     assert!(String::from_utf8_lossy(&report.stdout).contains("not a flume run"));
     let fit = slitflow(&["fit", out.to_str().unwrap()]);
     assert_eq!(fit.status.code(), Some(2), "no flume runs to fit");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -508,5 +498,4 @@ fn sweep_on_a_cluster_emits_job_arrays_runs_tasks_and_reports_status() {
 
     let o = slitflow(&["sweep", "--out", out_s, "--task", "2"]);
     assert_eq!(o.status.code(), Some(2), "no task 2 in a sweep of two");
-    std::fs::remove_dir_all(&dir).ok();
 }

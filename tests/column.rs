@@ -218,5 +218,4 @@ fn quick_columns_come_to_rest_and_spheres_spread_flatter_than_clumps() {
         "spheres pile flatter: {spheres:?} {clumps:?}"
     );
     assert!(spheres.runout_normalized > clumps.runout_normalized);
-    std::fs::remove_dir_all(&dir).ok();
 }

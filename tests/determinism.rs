@@ -25,7 +25,6 @@ fn same_scenario_and_seed_give_identical_summaries() {
     };
     let a = read("a");
     let b = read("b");
-    std::fs::remove_dir_all(&dir).ok();
     assert!(a.0["steps"].as_u64().unwrap() > 0);
     assert_eq!(a.0, b.0, "summaries differ");
     assert_eq!(a.1, b.1, "energy series differ");

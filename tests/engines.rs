@@ -223,7 +223,6 @@ fn collapse_statistics_agree_between_engines() {
     collapse(EngineKind::Core, &b);
     let table = Tolerances::parse(DEFAULT_TOLERANCES, "tolerances.toml").unwrap();
     let rows = compare(&a, &b, &table).unwrap();
-    std::fs::remove_dir_all(&dir).ok();
     assert!(rows.iter().any(|r| r.quantity == "runout_m"));
     for r in &rows {
         assert!(r.agrees, "{}: {} against {}", r.quantity, r.a, r.b);

@@ -71,7 +71,7 @@ fn moving_upstream_of_the_section(
 }
 
 /// A folder of this test process.
-fn folder(name: &str) -> PathBuf {
+fn folder(name: &str) -> common::Scratch {
     common::scratch(&format!("flume-{name}"))
 }
 
@@ -81,20 +81,23 @@ fn folder(name: &str) -> PathBuf {
 /// floats exactly only with `float_roundtrip`; without it a run that settled its tank and a
 /// run that read it differed in the last digit, and so in everything after).
 fn tank() -> &'static Path {
-    static TANK: OnceLock<PathBuf> = OnceLock::new();
-    TANK.get_or_init(|| {
-        let tank = folder("tank").join("tank.json");
-        let s = quick(&[]);
-        let settled = run::settle(&s, "quick", &RunOptions::default()).unwrap();
-        assert_eq!(settled.bodies.len(), 1000);
-        settled.write(&tank).unwrap();
-        let read = slitflow::assembly::SettledTank::read(&tank, &s).unwrap();
-        assert_eq!(
-            read.bodies, settled.bodies,
-            "the settled tank round-trips to the bit"
-        );
-        tank
-    })
+    static TANK: OnceLock<(common::Scratch, PathBuf)> = OnceLock::new();
+    &TANK
+        .get_or_init(|| {
+            let dir = folder("tank");
+            let tank = dir.join("tank.json");
+            let s = quick(&[]);
+            let settled = run::settle(&s, "quick", &RunOptions::default()).unwrap();
+            assert_eq!(settled.bodies.len(), 1000);
+            settled.write(&tank).unwrap();
+            let read = slitflow::assembly::SettledTank::read(&tank, &s).unwrap();
+            assert_eq!(
+                read.bodies, settled.bodies,
+                "the settled tank round-trips to the bit"
+            );
+            (dir, tank)
+        })
+        .1
 }
 
 #[test]
@@ -182,7 +185,6 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
     );
     files_of_a_flume_run(&out, &slits);
     recording_of_a_flume_run(&out);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The recording of the slit case holds the dam, the roughness and the flume's scalars as
@@ -408,7 +410,6 @@ fn quick_flume_statistics_agree_between_engines() {
             r.quantity
         );
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

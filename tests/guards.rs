@@ -54,7 +54,7 @@ material = "grain"
 fn a_body_leaving_the_domain_stops_the_run_naming_it() {
     let dir = common::scratch("escape");
     let options = RunOptions {
-        out_dir: Some(dir.clone()),
+        out_dir: Some(dir.to_path_buf()),
         ..RunOptions::default()
     };
     let err = match run(&thrown("stop"), "<test>", &options) {
@@ -80,7 +80,6 @@ fn a_body_leaving_the_domain_stops_the_run_naming_it() {
         "{reason}"
     );
     assert_eq!(summary["mass_balance"]["escaped_bodies"], 0);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -94,5 +94,4 @@ fn a_renumbered_run_writes_its_bodies_in_the_scenario_numbering() {
     assert!(!identity, "the run renumbered its bodies");
     assert_eq!(never.len(), 672);
     assert_eq!(never, often);
-    std::fs::remove_dir_all(&dir).ok();
 }

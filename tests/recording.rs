@@ -16,7 +16,7 @@ fn recording_holds_the_frames_scalars_and_geometry_of_the_run() {
         &s,
         "scenarios/column.toml",
         &RunOptions {
-            out_dir: Some(dir.clone()),
+            out_dir: Some(dir.to_path_buf()),
             record: true,
             ..RunOptions::default()
         },
@@ -84,7 +84,7 @@ fn recording_holds_the_frames_scalars_and_geometry_of_the_run() {
     }
 
     // The figure of the run: its energy evolution, as PNG and SVG.
-    let figures = plot(std::slice::from_ref(&dir), &dir.join("plots")).unwrap();
+    let figures = plot(&[dir.to_path_buf()], &dir.join("plots")).unwrap();
     assert_eq!(figures.len(), 2, "{figures:?}");
     let png = figures
         .iter()
@@ -99,7 +99,6 @@ fn recording_holds_the_frames_scalars_and_geometry_of_the_run() {
     )
     .unwrap();
     assert!(svg.contains("<svg") && svg.contains("E_k kinetic") && svg.contains("energy / E_0"));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -110,5 +109,4 @@ fn a_run_without_record_writes_no_recording() {
     common::run_into(&s, &dir);
     assert!(dir.join("summary.json").is_file());
     assert!(!dir.join("recording.rrd").exists());
-    std::fs::remove_dir_all(&dir).ok();
 }

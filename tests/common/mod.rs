@@ -2,21 +2,51 @@
 
 use slitflow::scenario::{parse_str, Scenario};
 use std::collections::BTreeSet;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 /// A fresh, empty folder for one test's files: `slitflow-<name>-<pid>` in the system's
 /// temporary folder, emptied first if an earlier run left it. Every test runs in one process
 /// (`tests/main.rs`), so only the name tells two tests' folders apart: a name asked for twice
-/// panics.
-pub fn scratch(name: &str) -> PathBuf {
+/// panics. The folder goes when the [`Scratch`] does, unless the test is failing: then it is
+/// kept, and named, for a look at what the test left. One held in a static (what several
+/// tests of a file share) is never dropped and stays.
+pub fn scratch(name: &str) -> Scratch {
     static TAKEN: Mutex<BTreeSet<String>> = Mutex::new(BTreeSet::new());
     let fresh = TAKEN.lock().unwrap().insert(name.to_string());
     assert!(fresh, "the scratch folder {name} is taken by another test");
     let dir = std::env::temp_dir().join(format!("slitflow-{name}-{}", std::process::id()));
     std::fs::remove_dir_all(&dir).ok();
     std::fs::create_dir_all(&dir).unwrap();
-    dir
+    Scratch(dir)
+}
+
+/// A test's scratch folder ([`scratch`]), removed when dropped by a test that passes.
+#[derive(Debug, PartialEq)]
+pub struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::ffi::OsStr> for Scratch {
+    fn as_ref(&self) -> &std::ffi::OsStr {
+        self.0.as_os_str()
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            eprintln!("kept the failing test's folder {}", self.0.display());
+        } else {
+            std::fs::remove_dir_all(&self.0).ok();
+        }
+    }
 }
 
 /// Materials of the paper (Table 1) and a pair table: `grain` against itself with friction
