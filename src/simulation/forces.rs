@@ -3,14 +3,14 @@
 //! The pass is cut among the threads by a [`Partition`]: each thread evaluates its pieces of
 //! the two candidate lists in pair order and adds every force straight onto the bodies only
 //! its pairs touch; the few bodies touched from two pieces sum their pairs' stored forces
-//! afterwards ([`Incidence`]). Every body adds its sphere-sphere pairs in pair order, then
+//! afterwards, in the integration's pass ([`SharedLoads`], through [`Incidence`]). Every body adds its sphere-sphere pairs in pair order, then
 //! its sphere-wall pairs, and the energy totals are added chunk by chunk in chunk order (the
 //! pieces start at whole chunks): any number of threads, and any cut, gives the same bits.
 //! On one thread it is one piece and nothing is shared. Each piece's pass is timed, and the
 //! pass is cut again when the threads' paces drift apart
 //! ([`crate::contact::balance::Balance`]).
 
-use super::{Simulation, StageTimes};
+use super::Simulation;
 use crate::body::BodySet;
 use crate::contact::incidence::Incidence;
 use crate::contact::kernel::{sphere_sphere, ContactGeometry};
@@ -142,9 +142,10 @@ where
     }
 }
 
-/// Computes every contact force and the forces and torques on every body, and returns the
-/// contacts' energy terms and the deepest contact. A candidate that does not touch loses its
-/// history (REFERENCE.md section 1: reset on separation).
+/// Computes every contact force and the forces and torques on every body but the shared
+/// ones (left to [`SharedLoads`]), and returns the contacts' energy terms and the deepest
+/// contact. A candidate that does not touch loses its history (REFERENCE.md section 1: reset
+/// on separation).
 pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
     let Simulation {
         bodies,
@@ -152,13 +153,12 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         walls,
         sphere_contacts,
         wall_contacts,
-        incidence,
         partition,
         balance,
         pair_forces,
         wall_forces,
+        shared_pending,
         dt,
-        times,
         ..
     } = sim;
     let (spheres, walls, dt) = (&*spheres, &*walls, *dt);
@@ -243,17 +243,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         })
         .unzip();
     balance.record(seconds);
-    let start = Instant::now();
-    gather_shared(
-        force,
-        torque,
-        motion.position,
-        incidence,
-        partition,
-        pair_forces,
-        wall_forces,
-    );
-    StageTimes::lap(&mut times.shared, start);
+    *shared_pending = partition.shared().is_some();
     let (spheres_totals, walls_totals): (Vec<_>, Vec<_>) = partials.into_iter().unzip();
     let pp = add_in_order(spheres_totals.into_iter().flatten());
     let pc = add_in_order(walls_totals.into_iter().flatten());
@@ -389,31 +379,79 @@ pub(super) fn wall_loads(sim: &Simulation, walls: &[usize]) -> Vec<Vec3> {
     loads
 }
 
-/// Sets the force and torque (about its centre of mass) of every shared body to the sum of
-/// its pairs' stored forces, sphere pairs then wall pairs, each in pair order.
-fn gather_shared(
-    force: &mut [Vec3],
-    torque: &mut [Vec3],
-    position: &[Vec3],
-    incidence: &Incidence,
-    partition: &Partition,
-    pairs: &[PairForce],
-    walls: &[PairForce],
-) {
-    for &b in partition.shared_bodies() {
-        let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
-        for i in incidence.of(b) {
-            let p = if i.wall {
-                &walls[i.pair]
-            } else {
-                &pairs[i.pair]
-            };
-            let pf = if i.second { -p.force } else { p.force };
-            fs += pf;
-            ts += (p.point - position[b]).cross(&pf);
+/// The loads of the bodies shared between the pieces of the last force pass, which no piece
+/// could add alone (the partition's module says which): each is the sum of its pairs' stored
+/// forces, sphere pairs then wall pairs, each in pair order, as a body that is not shared
+/// adds them. The integration sums them in its own pass over the bodies, on every thread
+/// ([`crate::dynamics::integrate`]); whatever reads the bodies' forces before it (an energy
+/// sample, a body frozen outside the domain) has them summed first ([`complete_shared`]).
+pub(super) struct SharedLoads<'a> {
+    shared: &'a [bool],
+    incidence: &'a Incidence,
+    pairs: &'a [PairForce],
+    walls: &'a [PairForce],
+}
+
+impl<'a> SharedLoads<'a> {
+    /// The shared bodies of `partition`, with the contacts acting on each (`incidence`) and
+    /// the stored forces of the two lists; `None` when no body is shared (one thread).
+    pub(super) fn new(
+        partition: &'a Partition,
+        incidence: &'a Incidence,
+        pairs: &'a [PairForce],
+        walls: &'a [PairForce],
+    ) -> Option<Self> {
+        Some(Self {
+            shared: partition.shared()?,
+            incidence,
+            pairs,
+            walls,
+        })
+    }
+
+    /// The force (N) on body `b` and its torque about the body's centre of mass at
+    /// `centre` (N m), when `b` is shared; `None` when its own piece added them.
+    #[inline]
+    pub(super) fn of(&self, b: usize, centre: &Vec3) -> Option<(Vec3, Vec3)> {
+        if !self.shared[b] {
+            return None;
         }
-        force[b] = fs;
-        torque[b] = ts;
+        let (mut force, mut torque) = (Vec3::zeros(), Vec3::zeros());
+        for i in self.incidence.of(b) {
+            let p = if i.wall {
+                &self.walls[i.pair]
+            } else {
+                &self.pairs[i.pair]
+            };
+            let f = if i.second { -p.force } else { p.force };
+            force += f;
+            torque += (p.point - centre).cross(&f);
+        }
+        Some((force, torque))
+    }
+}
+
+/// Sums the loads of the shared bodies of the last force pass into their force and torque
+/// now, if the integration has not yet ([`SharedLoads`]); on one thread, or done already, it
+/// does nothing.
+pub(super) fn complete_shared(sim: &mut Simulation) {
+    if !std::mem::take(&mut sim.shared_pending) {
+        return;
+    }
+    let Some(loads) = SharedLoads::new(
+        &sim.partition,
+        &sim.incidence,
+        &sim.pair_forces,
+        &sim.wall_forces,
+    ) else {
+        return;
+    };
+    let bodies = &mut sim.bodies;
+    for &b in sim.partition.shared_bodies() {
+        if let Some((force, torque)) = loads.of(b, &bodies.position[b]) {
+            bodies.force[b] = force;
+            bodies.torque[b] = torque;
+        }
     }
 }
 

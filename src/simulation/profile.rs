@@ -15,12 +15,10 @@ pub struct StageTimes {
     pub lists: Duration,
     /// Stage 2: contact forces and their gathering onto bodies.
     pub forces: Duration,
-    /// Of stage 2: the forces of the bodies shared between the threads' pieces, summed from
-    /// their pairs' stored forces once every piece is done.
-    pub shared: Duration,
     /// Stage 3: energy samples.
     pub measure: Duration,
-    /// Stage 4: integration and sphere placement.
+    /// Stage 4: integration (with the loads of the bodies shared between the threads'
+    /// pieces of the force pass) and sphere placement.
     pub integrate: Duration,
 }
 
@@ -41,10 +39,9 @@ impl fmt::Display for StageTimes {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let total = self.total().as_secs_f64().max(1e-12);
         let detect = [("search", self.search), ("lists", self.lists)];
-        let forces = [("shared", self.shared)];
         for (name, d, parts) in [
             ("detect", self.detect, &detect[..]),
-            ("forces", self.forces, &forces[..]),
+            ("forces", self.forces, &[]),
             ("measure", self.measure, &[]),
             ("integrate", self.integrate, &[]),
         ] {

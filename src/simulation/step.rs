@@ -13,7 +13,8 @@
 //!
 //! Recording (time series, summaries) is done by the caller from [`Simulation::sample`].
 
-use super::{forces, DeepestContact, Simulation, StageTimes, Touching};
+use super::forces::{self, SharedLoads};
+use super::{DeepestContact, Simulation, StageTimes, Touching};
 use crate::contact::law::{PairParams, Partner, Side};
 use crate::dynamics::integrate;
 use crate::energy::EnergySample;
@@ -51,6 +52,7 @@ impl Simulation {
         self.evaluate();
         let start = Instant::now();
         let contacts = self.evaluated.expect("evaluated above");
+        forces::complete_shared(self);
         let potential = self.bodies.potential_energy(&self.gravity, self.datum);
         let kinetic = self.bodies.kinetic_energy(&self.gravity, self.dt);
         let sample = self
@@ -67,7 +69,24 @@ impl Simulation {
         self.check_overlap()?;
         self.check_domain()?;
         let start = Instant::now();
-        let bad = integrate(&mut self.bodies, &self.gravity, self.max_speed, self.dt);
+        let pending = std::mem::take(&mut self.shared_pending);
+        let shared = pending
+            .then(|| {
+                SharedLoads::new(
+                    &self.partition,
+                    &self.incidence,
+                    &self.pair_forces,
+                    &self.wall_forces,
+                )
+            })
+            .flatten();
+        let bad = integrate(
+            &mut self.bodies,
+            &self.gravity,
+            self.max_speed,
+            self.dt,
+            |b, x| shared.as_ref()?.of(b, x),
+        );
         let moved = self
             .spheres
             .update_positions(&self.bodies, self.detector.tracker.reference());
@@ -173,6 +192,7 @@ impl Simulation {
                     })
                 }
                 EscapePolicy::Continue => {
+                    forces::complete_shared(self);
                     let kinetic = self.bodies.freeze(i, &self.gravity, self.dt);
                     self.ledger.escape(kinetic);
                     eprintln!(
