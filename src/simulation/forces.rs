@@ -3,9 +3,10 @@
 //! The pass is cut among the threads by a [`Partition`]: each thread evaluates its pieces of
 //! the two candidate lists in pair order and adds every force straight onto the bodies only
 //! its pairs touch; the few bodies touched from two pieces sum their pairs' stored forces
-//! afterwards, in the integration's pass ([`SharedLoads`], through [`Incidence`]). Every body adds its sphere-sphere pairs in pair order, then
-//! its sphere-wall pairs, and the energy totals are added chunk by chunk in chunk order (the
-//! pieces start at whole chunks): any number of threads, and any cut, gives the same bits.
+//! afterwards, in the integration's pass ([`SharedLoads`], through [`Incidence`]). Every
+//! body adds its sphere-sphere pairs in pair order, then its sphere-wall pairs, and the
+//! energy totals are added chunk by chunk in chunk order (the pieces start at whole chunks):
+//! any number of threads, and any cut, gives the same bits.
 //! On one thread it is one piece and nothing is shared. Each piece's pass is timed, and the
 //! pass is cut again when the threads' paces drift apart
 //! ([`crate::contact::balance::Balance`]).
@@ -157,7 +158,6 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         balance,
         pair_forces,
         wall_forces,
-        shared_pending,
         dt,
         ..
     } = sim;
@@ -243,7 +243,6 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         })
         .unzip();
     balance.record(seconds);
-    *shared_pending = partition.shared().is_some();
     let (spheres_totals, walls_totals): (Vec<_>, Vec<_>) = partials.into_iter().unzip();
     let pp = add_in_order(spheres_totals.into_iter().flatten());
     let pc = add_in_order(walls_totals.into_iter().flatten());
@@ -432,12 +431,9 @@ impl<'a> SharedLoads<'a> {
 }
 
 /// Sums the loads of the shared bodies of the last force pass into their force and torque
-/// now, if the integration has not yet ([`SharedLoads`]); on one thread, or done already, it
-/// does nothing.
+/// now ([`SharedLoads`]); the integration sums them again to the same bits, and on one
+/// thread nothing is shared.
 pub(super) fn complete_shared(sim: &mut Simulation) {
-    if !std::mem::take(&mut sim.shared_pending) {
-        return;
-    }
     let Some(loads) = SharedLoads::new(
         &sim.partition,
         &sim.incidence,

@@ -87,9 +87,6 @@ pub struct Simulation {
     balance: Balance,
     pair_forces: Vec<PairForce>,
     wall_forces: Vec<PairForce>,
-    /// The shared bodies' loads of the last force pass are not yet in their force and
-    /// torque ([`forces::SharedLoads`]).
-    shared_pending: bool,
     detector: Detector,
     datum: f64,
     evaluated: Option<StepEnergy>,
@@ -168,7 +165,6 @@ impl Simulation {
             balance: Balance::default(),
             pair_forces: Vec::new(),
             wall_forces: Vec::new(),
-            shared_pending: false,
             detector: Detector {
                 tracker: skin,
                 search,

@@ -60,7 +60,6 @@ impl Simulation {
         self.step = state.step;
         self.renumber_to(state.numbering);
         self.evaluated = None;
-        self.shared_pending = false;
         self.index_contacts();
     }
 }

@@ -69,17 +69,12 @@ impl Simulation {
         self.check_overlap()?;
         self.check_domain()?;
         let start = Instant::now();
-        let pending = std::mem::take(&mut self.shared_pending);
-        let shared = pending
-            .then(|| {
-                SharedLoads::new(
-                    &self.partition,
-                    &self.incidence,
-                    &self.pair_forces,
-                    &self.wall_forces,
-                )
-            })
-            .flatten();
+        let shared = SharedLoads::new(
+            &self.partition,
+            &self.incidence,
+            &self.pair_forces,
+            &self.wall_forces,
+        );
         let bad = integrate(
             &mut self.bodies,
             &self.gravity,
