@@ -88,6 +88,25 @@ fn check_prints_the_scenario_with_defaults() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("dt / t_c"));
 }
 
+/// `slitflow bench | head -1` used to panic ("failed printing to stdout: Broken pipe") once
+/// `head` had gone: a report to a reader who left is dropped and the command goes on.
+#[test]
+fn a_closed_standard_output_is_no_panic() {
+    let dir = temp("closed-stdout");
+    let scenario = short_scenario(&dir, "0.02");
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(env!("CARGO_BIN_EXE_slitflow"))
+        .args(["check", &scenario])
+        .stdout(writer)
+        .output()
+        .expect("the binary runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.contains("valid"), "it went on after the report: {err}");
+}
+
 #[test]
 fn bad_scenario_exits_with_2_and_names_the_field() {
     let dir = temp("bad");

@@ -1,6 +1,8 @@
 //! The command line: `slitflow run`, `check`, `bench` and `compare`.
 
 mod resume;
+#[macro_use]
+mod say;
 
 use crate::bench;
 use crate::checkpoint::Checkpoint;
@@ -280,12 +282,12 @@ fn base_dir(scenario: Option<&Path>) -> PathBuf {
 
 /// Prints what a flume run measured.
 fn print_flume(stop_reason: &str, f: &crate::measure::FlumeResults) {
-    println!(
+    sayln!(
         "flume ({}, H_i = {:.3} m, [t] unit {:.4} s): stopped {stop_reason}; kinetic peak at [t] = {:.2}",
         f.model, f.drop_height_m, f.time_unit_s, f.kinetic_peak_t_star
     );
     if let (Some(d), Some(t)) = (&f.dam, &f.trapping) {
-        println!(
+        sayln!(
             "dam b = {:.3} m (b/d_max = {:.2}{}): trapping efficiency {:.3}, through slits {:.3}, \
              overtopped {:.3}",
             d.b,
@@ -297,14 +299,14 @@ fn print_flume(stop_reason: &str, f: &crate::measure::FlumeResults) {
         );
     }
     match &f.front {
-        Some(a) => println!(
+        Some(a) => sayln!(
             "front at the dam at [t] = {:.2}: v {:.2} m/s, h {:.3} m, F_r {:.2}, h/d {:.2}, I {:.2}",
             a.arrival_t_star, a.velocity, a.depth, a.froude, a.h_over_d, a.inertial_number
         ),
-        None => println!("the front did not reach the dam"),
+        None => sayln!("the front did not reach the dam"),
     }
     if let Some(p) = f.dam_force_peak_n {
-        println!("peak force on the dam {p:.1} N");
+        sayln!("peak force on the dam {p:.1} N");
     }
 }
 
@@ -366,12 +368,16 @@ fn execute(command: Command) -> Result<bool, Error> {
             let outcome = run::run(&s, &source, &options)?;
             let m = &outcome.summary;
             let e = &m.energy;
-            println!(
+            sayln!(
                 "ran to step {} ({:.4} s simulated) with {} bodies; {:.1} s in this process: \
                  {:.3e} particle-steps/s",
-                m.steps, m.sim_time_s, m.bodies, m.wall_time_s, m.particle_steps_per_second
+                m.steps,
+                m.sim_time_s,
+                m.bodies,
+                m.wall_time_s,
+                m.particle_steps_per_second
             );
-            println!(
+            sayln!(
                 "energy / E_0 (E_0 = {:.4e} J): potential {:.4}, kinetic {:.4}, elastic {:.2e}, \
                  damping pp {:.4} pc {:.4}, friction pp {:.4} pc {:.4}, closure error {:.2e} \
                  (worst {:.2e})",
@@ -388,17 +394,21 @@ fn execute(command: Command) -> Result<bool, Error> {
             );
             let b = &m.mass_balance;
             if b.escaped_bodies > 0 {
-                println!(
+                sayln!(
                     "mass balance: {:.4} kg at the start, {:.4} kg in the domain, {:.4} kg in {} \
                      bodies escaped (kinetic energy carried out {:.4} of E_0)",
-                    b.total_kg, b.in_domain_kg, b.escaped_kg, b.escaped_bodies, e.escaped
+                    b.total_kg,
+                    b.in_domain_kg,
+                    b.escaped_kg,
+                    b.escaped_bodies,
+                    e.escaped
                 );
             }
             if let Some(f) = &m.flume {
                 print_flume(&m.stop_reason, f);
             }
             if let Some(c) = &m.column {
-                println!(
+                sayln!(
                     "column (a = {:.2}, L_i = {:.3} m, H_i = {:.3} m): stopped {}; runout L_f = \
                      {:.3} m, [L] = {:.2}, final height {:.3} m, angle of repose {}, stragglers \
                      {:.2} % of the mass",
@@ -417,9 +427,9 @@ fn execute(command: Command) -> Result<bool, Error> {
                 );
             }
             if profile {
-                print!("stage times:\n{}", outcome.simulation.times);
+                say!("stage times:\n{}", outcome.simulation.times);
             }
-            println!(
+            sayln!(
                 "wrote {}/summary.json, energy.csv, bodies.csv{}{}",
                 out.display(),
                 match (&m.flume, &m.column) {
@@ -470,7 +480,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                 // The folder goes too, unless something else was put in it.
                 std::fs::remove_dir(&checkpoints).ok();
             }
-            println!(
+            sayln!(
                 "settled {} bodies in {:.3} s simulated; wrote {}",
                 tank.bodies.len(),
                 tank.settle_time_s,
@@ -482,7 +492,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             status: Some(dir), ..
         } => {
             for (label, state) in status::status(&dir)? {
-                println!("{state:<48} {label}");
+                sayln!("{state:<48} {label}");
             }
             Ok(true)
         }
@@ -517,7 +527,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                 return Ok(true);
             }
             let (rows, failed) = sweep::sweep(&manifest, &out, jobs)?;
-            print!("{}", table::csv(&rows));
+            say!("{}", table::csv(&rows));
             eprintln!(
                 "sweep: {} of {} cases finished; wrote {}",
                 rows.len(),
@@ -536,14 +546,18 @@ fn execute(command: Command) -> Result<bool, Error> {
                     "no flume run with a dam among the runs given".into(),
                 ));
             }
-            println!("T = a1 exp(-a2 b/d_max) + a3 (paper Eq. 13)");
+            sayln!("T = a1 exp(-a2 b/d_max) + a3 (paper Eq. 13)");
             for (shape, points) in &by_shape {
                 match fit::fit(points) {
-                    Some(f) => println!(
+                    Some(f) => sayln!(
                         "{shape}: a1 = {:.4}, a2 = {:.4}, a3 = {:.4} (rms {:.4}, {} runs)",
-                        f.a1, f.a2, f.a3, f.rms, f.points
+                        f.a1,
+                        f.a2,
+                        f.a3,
+                        f.rms,
+                        f.points
                     ),
-                    None => println!(
+                    None => sayln!(
                         "{shape}: {} runs; a fit needs three or more spacings",
                         points.len()
                     ),
@@ -553,14 +567,14 @@ fn execute(command: Command) -> Result<bool, Error> {
         }
         Command::Plot { runs, out } => {
             let files = crate::plot::plot(&runs, &out)?;
-            println!("wrote {} figures into {}", files.len() / 2, out.display());
+            sayln!("wrote {} figures into {}", files.len() / 2, out.display());
             for f in files {
-                println!("  {}", f.display());
+                sayln!("  {}", f.display());
             }
             Ok(true)
         }
         Command::Report { runs } => {
-            print!("{}", report::report(&table::read_runs(&runs)?));
+            say!("{}", report::report(&table::read_runs(&runs)?));
             Ok(true)
         }
         Command::Check {
@@ -569,7 +583,7 @@ fn execute(command: Command) -> Result<bool, Error> {
         } => {
             let (s, source) = load(Some(&scenario), "", "", &overrides)?;
             let (_, contact) = run::prepare(&s, &source)?;
-            print!(
+            say!(
                 "{}",
                 toml::to_string_pretty(&s).expect("a scenario serialises")
             );
@@ -598,12 +612,12 @@ fn execute(command: Command) -> Result<bool, Error> {
             )?;
             let r = bench::run(&s, &source, steps)?;
             if json {
-                println!(
+                sayln!(
                     "{}",
                     serde_json::to_string(&r).expect("a result serialises")
                 );
             } else {
-                println!(
+                sayln!(
                     "{:.3e} particle-steps/s ({} bodies, {} steps in {:.2} s, {} threads, \
                      {} contacts of {} candidates, {} rebuilds)",
                     r.particle_steps_per_second,
@@ -616,7 +630,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                     r.rebuilds
                 );
                 if let Some(bytes) = r.peak_memory_bytes {
-                    println!(
+                    sayln!(
                         "peak memory {:.1} MB ({:.2} kB per body)",
                         bytes as f64 / 1e6,
                         bytes as f64 / 1e3 / r.bodies as f64
@@ -644,16 +658,20 @@ fn execute(command: Command) -> Result<bool, Error> {
                 }
             };
             let rows = compare::compare(&run_a, &run_b, &table)?;
-            println!(
+            sayln!(
                 "{:<28} {:>14} {:>14} {:>12} {:>12}  verdict",
-                "quantity", "A", "B", "difference", "tolerance"
+                "quantity",
+                "A",
+                "B",
+                "difference",
+                "tolerance"
             );
             for r in &rows {
                 let kind = match r.tolerance.kind {
                     ToleranceKind::Absolute => "abs",
                     ToleranceKind::Relative => "rel",
                 };
-                println!(
+                sayln!(
                     "{:<28} {:>14.6e} {:>14.6e} {:>12.3e} {:>8.1e} {kind}  {}",
                     r.quantity,
                     r.a,
