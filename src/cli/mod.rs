@@ -618,13 +618,14 @@ fn execute(command: Command) -> Result<bool, Error> {
                 );
             } else {
                 sayln!(
-                    "{:.3e} particle-steps/s ({} bodies, {} steps in {:.2} s, {} threads, \
+                    "{:.3e} particle-steps/s ({} bodies, {} steps in {:.2} s, {} thread{}, \
                      {} contacts of {} candidates, {} rebuilds)",
                     r.particle_steps_per_second,
                     r.bodies,
                     r.steps,
                     r.wall_time_s,
                     r.threads,
+                    if r.threads == 1 { "" } else { "s" },
                     r.contacts,
                     r.candidates,
                     r.rebuilds
