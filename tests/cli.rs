@@ -3,11 +3,15 @@
 use std::path::Path;
 use std::process::Command;
 
+/// The binary with `args`, to be run.
+fn command(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_slitflow"));
+    c.args(args);
+    c
+}
+
 fn slitflow(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_slitflow"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
+    command(args).output().expect("the binary runs")
 }
 
 fn temp(name: &str) -> crate::common::Scratch {
@@ -96,8 +100,7 @@ fn a_closed_standard_output_is_no_panic() {
     let scenario = short_scenario(&dir, "0.02");
     let (reader, writer) = std::io::pipe().unwrap();
     drop(reader);
-    let o = Command::new(env!("CARGO_BIN_EXE_slitflow"))
-        .args(["check", &scenario])
+    let o = command(&["check", &scenario])
         .stdout(writer)
         .output()
         .expect("the binary runs");
