@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 /// The first bytes of a checkpoint file (format version 2: the state keeps the
 /// simulation's numbering of the bodies; 3: the bodies keep their inverse mass and rotation
-/// constants).
-const MAGIC: &[u8; 8] = b"SFCKPT03";
+/// constants; 4: the energy ledger's losses no longer carry the elastic energy, which is
+/// computed when sampled).
+const MAGIC: &[u8; 8] = b"SFCKPT04";
 
 /// The two slots of a run's folder, written in turn.
 pub const SLOTS: [&str; 2] = ["checkpoint-a.bin", "checkpoint-b.bin"];

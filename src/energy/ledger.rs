@@ -4,11 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Energy terms of the contacts at one instant, J.
+/// Losses of the contacts over one step, J, and how many touch.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepEnergy {
-    /// Elastic energy stored in all contacts (paper Eq. 10).
-    pub elastic: f64,
     /// Damping loss of particle-particle contacts over the last step (paper Eq. 11).
     pub damping_pp: f64,
     /// Damping loss of particle-channel contacts over the last step (paper Eq. 11).
@@ -105,14 +103,15 @@ impl EnergyLedger {
         self.escaped += kinetic;
     }
 
-    /// The sample of this instant from E_p and E_k (J) and the contacts of this step; the
-    /// first sample sets E_0.
+    /// The sample of this instant from E_p, E_k and E_s (J) and the contacts of this step;
+    /// the first sample sets E_0.
     pub fn sample(
         &mut self,
         step: u64,
         time: f64,
         potential: f64,
         kinetic: f64,
+        elastic: f64,
         contacts: &StepEnergy,
     ) -> EnergySample {
         let l = &self.losses;
@@ -121,7 +120,7 @@ impl EnergyLedger {
             time,
             potential,
             kinetic,
-            elastic: contacts.elastic,
+            elastic,
             damping_pp: l.damping_pp,
             damping_pc: l.damping_pc,
             friction_pp: l.friction_pp,

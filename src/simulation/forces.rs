@@ -12,14 +12,16 @@
 //! ([`crate::contact::balance::Balance`]).
 
 use super::Simulation;
-use crate::body::BodySet;
+use crate::body::{BodySet, SphereSet};
 use crate::contact::incidence::Incidence;
 use crate::contact::kernel::{sphere_sphere, ContactGeometry};
-use crate::contact::law::{evaluate, tangential::History, PairParams};
+use crate::contact::law::{self, evaluate, tangential::History, PairParams};
 use crate::contact::partition::{Partition, Piece};
+use crate::contact::ContactList;
 use crate::energy::StepEnergy;
+use crate::geometry::Wall;
 use crate::math::Vec3;
-use crate::parallel::{add_in_order, CHUNK};
+use crate::parallel::{self, add_in_order, CHUNK};
 use rayon::prelude::*;
 use std::ops::Range;
 use std::time::Instant;
@@ -33,10 +35,9 @@ pub struct PairForce {
     pub point: Vec3,
 }
 
-/// Energy terms of the contacts of one list, J.
+/// Losses of the contacts of one list this step, J, how many touch, and the deepest.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct Totals {
-    elastic: f64,
     damping: f64,
     friction: f64,
     contacts: usize,
@@ -45,7 +46,6 @@ struct Totals {
 
 impl std::ops::AddAssign for Totals {
     fn add_assign(&mut self, o: Self) {
-        self.elastic += o.elastic;
         self.damping += o.damping;
         self.friction += o.friction;
         self.contacts += o.contacts;
@@ -82,6 +82,23 @@ impl Motion<'_> {
     }
 }
 
+/// The geometry of sphere pair (`a`, `b`) at the spheres' current places.
+fn pair_geometry(spheres: &SphereSet) -> impl Fn(u32, u32) -> Option<ContactGeometry> + Sync + '_ {
+    |a, b| {
+        let (a, b) = (a as usize, b as usize);
+        let (x, r) = (&spheres.position, &spheres.radius);
+        sphere_sphere(&x[a], r[a], &x[b], r[b])
+    }
+}
+
+/// The geometry of sphere `s` against wall `w` at the sphere's current place.
+fn wall_geometry<'a>(
+    spheres: &'a SphereSet,
+    walls: &'a [Wall],
+) -> impl Fn(u32, u32) -> Option<ContactGeometry> + Sync + 'a {
+    |s, w| walls[w as usize].contact(&spheres.position[s as usize], spheres.radius[s as usize])
+}
+
 /// One contact list's pass: how to find a pair's geometry, whether the partner is a body
 /// (else a wall), and what the pairs read: sphere owners, body motion, the time step (s).
 struct Pass<'a, G: Fn(u32, u32) -> Option<ContactGeometry> + Sync, R: Fn(u32, u32) -> f64 + Sync> {
@@ -105,7 +122,7 @@ where
     }
 
     /// The force of candidate pair (`a`, `b`) with coefficients `params`, updating its history
-    /// and adding its energy terms to `totals`; `None` (and a reset history) when it does not
+    /// and adding its losses to `totals`; `None` (and a reset history) when it does not
     /// touch.
     #[inline]
     fn pair_force(
@@ -124,7 +141,6 @@ where
             v_rel -= self.motion.at(self.body(b), &g.point);
         }
         let f = evaluate(params, &g, &v_rel, self.dt, history);
-        totals.elastic += f.elastic_energy;
         totals.damping += f.damping_loss;
         totals.friction += f.friction_loss;
         totals.contacts += 1;
@@ -176,11 +192,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         angular_velocity,
     };
     let pairs = Pass {
-        geometry: |a: u32, b: u32| {
-            let (a, b) = (a as usize, b as usize);
-            let (x, r) = (&spheres.position, &spheres.radius);
-            sphere_sphere(&x[a], r[a], &x[b], r[b])
-        },
+        geometry: pair_geometry(spheres),
         smaller_radius: |a: u32, b: u32| spheres.radius[a as usize].min(spheres.radius[b as usize]),
         with_partner: true,
         owner: &spheres.body,
@@ -188,9 +200,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         dt,
     };
     let wall_pairs = Pass {
-        geometry: |s: u32, w: u32| {
-            walls[w as usize].contact(&spheres.position[s as usize], spheres.radius[s as usize])
-        },
+        geometry: wall_geometry(spheres, walls),
         smaller_radius: |s: u32, _| spheres.radius[s as usize],
         with_partner: false,
         owner: &spheres.body,
@@ -252,7 +262,6 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         pp.deepest
     };
     let energy = StepEnergy {
-        elastic: pp.elastic + pc.elastic,
         damping_pp: pp.damping,
         damping_pc: pc.damping,
         friction_pp: pp.friction,
@@ -364,6 +373,31 @@ fn cut<T>(mut items: &mut [T], ranges: impl Iterator<Item = Range<usize>>) -> Ve
         items = tail;
     }
     parts
+}
+
+/// The elastic energy stored in every contact at the current state, J (paper Eq. 10,
+/// [`crate::contact::law::elastic_energy`]), from the overlaps at the spheres' places and
+/// the tangential springs as the last force pass left them: run between the force pass and
+/// the integration, it is the energy of that pass's contacts. Sphere pairs then wall pairs,
+/// each added chunk by chunk in pair order, on any number of threads.
+pub(super) fn elastic_energy(sim: &Simulation) -> f64 {
+    let (spheres, walls) = (&sim.spheres, &sim.walls);
+    stored_energy(&sim.sphere_contacts, pair_geometry(spheres))
+        + stored_energy(&sim.wall_contacts, wall_geometry(spheres, walls))
+}
+
+/// The elastic energy of the candidates of `list` that touch, with `geometry` the list's
+/// contact kernel, J.
+fn stored_energy<G>(list: &ContactList, geometry: G) -> f64
+where
+    G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
+{
+    parallel::sum(list.len(), |k| {
+        let (a, b) = list.pairs[k];
+        geometry(a, b).map_or(0.0, |g| {
+            law::elastic_energy(&list.params[k], g.overlap, &list.history[k])
+        })
+    })
 }
 
 /// The force the spheres exert on each wall of `walls` this step, N (minus the sum of the

@@ -47,7 +47,8 @@ impl Simulation {
     }
 
     /// The energy sample of this instant (stage 3, on demand: E_p and E_k cost a pass over
-    /// the bodies, so they are computed only when a sample is taken).
+    /// the bodies and E_s one over the contacts, so they are computed only when a sample is
+    /// taken).
     pub fn sample(&mut self) -> EnergySample {
         self.evaluate();
         let start = Instant::now();
@@ -55,9 +56,15 @@ impl Simulation {
         forces::complete_shared(self);
         let potential = self.bodies.potential_energy(&self.gravity, self.datum);
         let kinetic = self.bodies.kinetic_energy(&self.gravity, self.dt);
-        let sample = self
-            .ledger
-            .sample(self.step, self.time(), potential, kinetic, &contacts);
+        let elastic = forces::elastic_energy(self);
+        let sample = self.ledger.sample(
+            self.step,
+            self.time(),
+            potential,
+            kinetic,
+            elastic,
+            &contacts,
+        );
         StageTimes::lap(&mut self.times.measure, start);
         sample
     }

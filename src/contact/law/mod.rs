@@ -7,8 +7,9 @@
 //! - [`tangential`]: incremental spring K_s = K_n / (2 (1 + nu)) (paper Eq. 7) with the Coulomb
 //!   limit mu |F_n elastic|; keeps the tangential force of each contact, reset on separation.
 //!
-//! [`evaluate`] composes them for one contact and reports the energy terms of paper
-//! Eq. 10-12.
+//! [`evaluate`] composes them for one contact and reports its losses of this step (paper
+//! Eq. 11-12); [`elastic_energy`] gives the energy it stores (paper Eq. 10), which is a state
+//! and so is asked for only when the energy is sampled.
 
 pub mod damping;
 pub mod normal;
@@ -89,13 +90,11 @@ impl PairParams {
     }
 }
 
-/// Force on sphere `A` of one contact and the energy terms of this step.
+/// Force on sphere `A` of one contact and the energy it loses this step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactForce {
     /// Total force on `A`, N (the partner receives the opposite).
     pub force: Vec3,
-    /// Elastic energy stored in the contact, J (paper Eq. 10).
-    pub elastic_energy: f64,
     /// Energy taken by the dashpot this step, J (paper Eq. 11).
     pub damping_loss: f64,
     /// Energy taken by sliding this step, J (paper Eq. 12).
@@ -121,10 +120,16 @@ pub fn evaluate(
         tangential::update(history, &g.normal, &ds, p.ks, p.friction * elastic.abs());
     ContactForce {
         force: g.normal * (elastic + dashpot) + history.force,
-        elastic_energy: normal::energy(p.kn, g.overlap) + tangential::energy(history, p.ks),
         damping_loss: damping::dissipation(p.damping, vn, dt),
         friction_loss,
     }
+}
+
+/// Elastic energy stored in a contact of overlap `overlap` (m) whose tangential spring is
+/// `history` (as [`evaluate`] left it), J: 0.5 K_n U_n^2 + F_t^2 / (2 K_s) (paper Eq. 10).
+#[inline]
+pub fn elastic_energy(p: &PairParams, overlap: f64, history: &tangential::History) -> f64 {
+    normal::energy(p.kn, overlap) + tangential::energy(history, p.ks)
 }
 
 #[cfg(test)]
