@@ -61,15 +61,14 @@ impl ContactList {
 
     /// Replaces the candidates by `pairs` (any order; repeats are dropped), mixing
     /// coefficients with `params` and keeping the history of every pair that was already a
-    /// candidate. Sorting and mixing run on the pool's threads; the list is the same on any
-    /// number of them.
+    /// candidate. Mixing runs on the pool's threads; the list is the same on any number of
+    /// them.
     pub fn replace(
         &mut self,
-        mut pairs: Vec<(SphereIndex, u32)>,
+        pairs: Vec<(SphereIndex, u32)>,
         params: impl Fn(SphereIndex, u32) -> PairParams + Sync,
     ) {
-        pairs.par_sort_unstable();
-        pairs.dedup();
+        let pairs = sorted_without_repeats(pairs);
         let mut history = Vec::with_capacity(pairs.len());
         let mut old = 0;
         for pair in &pairs {
@@ -89,10 +88,63 @@ impl ContactList {
     }
 }
 
+/// `pairs` sorted, each once: counted into one bucket per first sphere, then each bucket
+/// (a sphere's few partners) sorted. Linear in the pairs where a comparison sort of the
+/// whole list was a tenth of a rebuild's time in the flume.
+fn sorted_without_repeats(pairs: Vec<(SphereIndex, u32)>) -> Vec<(SphereIndex, u32)> {
+    let firsts = pairs.iter().map(|p| p.0 as usize + 1).max().unwrap_or(0);
+    let mut start = vec![0usize; firsts + 1];
+    for &(a, _) in &pairs {
+        start[a as usize + 1] += 1;
+    }
+    for i in 1..start.len() {
+        start[i] += start[i - 1];
+    }
+    let mut next = start.clone();
+    let mut sorted = vec![(0, 0); pairs.len()];
+    for p in pairs {
+        let slot = &mut next[p.0 as usize];
+        sorted[*slot] = p;
+        *slot += 1;
+    }
+    let mut kept = 0;
+    for bucket in start.windows(2) {
+        let partners = &mut sorted[bucket[0]..bucket[1]];
+        partners.sort_unstable();
+        for k in bucket[0]..bucket[1] {
+            if kept == 0 || sorted[kept - 1] != sorted[k] {
+                sorted[kept] = sorted[k];
+                kept += 1;
+            }
+        }
+    }
+    sorted.truncate(kept);
+    sorted
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::Vec3;
+
+    #[test]
+    fn pairs_are_sorted_and_kept_once() {
+        let pairs = vec![
+            (5, 9),
+            (0, 3),
+            (5, 2),
+            (0, 3),
+            (2, 2),
+            (5, 9),
+            (0, 1),
+            (7, 0),
+        ];
+        let mut expected = pairs.clone();
+        expected.sort_unstable();
+        expected.dedup();
+        assert_eq!(sorted_without_repeats(pairs), expected);
+        assert_eq!(sorted_without_repeats(Vec::new()), Vec::new());
+    }
 
     #[test]
     fn history_follows_pairs_across_a_rebuild() {

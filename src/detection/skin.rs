@@ -18,6 +18,11 @@ pub struct SkinTracker {
     /// and after a restore.
     #[serde(skip)]
     farthest: Option<f64>,
+    /// The earliest time at which a wall present at the last rebuild goes, s (infinite when
+    /// none will), so that a step need not ask every wall (the flume has thousands of
+    /// roughness spheres); unknown (so every wall asked) after a restore.
+    #[serde(skip)]
+    next_removal: Option<f64>,
 }
 
 impl SkinTracker {
@@ -29,6 +34,7 @@ impl SkinTracker {
             present: Vec::new(),
             rebuilds: 0,
             farthest: None,
+            next_removal: None,
         }
     }
 
@@ -62,12 +68,14 @@ impl SkinTracker {
     /// the skin since the last build (so a pair may have closed a gap of a whole skin), or the
     /// set of walls present at `t` changed.
     pub fn is_stale(&self, spheres: &SphereSet, walls: &[Wall], t: f64) -> bool {
-        if self.reference.len() != spheres.len()
-            || walls
+        let walls_changed = match self.next_removal {
+            Some(next) => t >= next,
+            None => walls
                 .iter()
                 .zip(&self.present)
-                .any(|(w, &p)| w.is_present(t) != p)
-        {
+                .any(|(w, &p)| w.is_present(t) != p),
+        };
+        if self.reference.len() != spheres.len() || walls_changed {
             return true;
         }
         let limit = 0.25 * self.skin * self.skin;
@@ -94,6 +102,12 @@ impl SkinTracker {
         self.reference.clone_from(&spheres.position);
         self.farthest = Some(0.0);
         self.present = walls.iter().map(|w| w.is_present(t)).collect();
+        self.next_removal = Some(
+            walls
+                .iter()
+                .filter_map(|w| w.remove_at.filter(|&r| r > t))
+                .fold(f64::INFINITY, f64::min),
+        );
     }
 }
 
@@ -101,6 +115,7 @@ impl SkinTracker {
 mod tests {
     use super::*;
     use crate::body::BodySet;
+    use crate::geometry::WallShape;
     use crate::math::Quat;
 
     const SKIN: f64 = 0.003;
@@ -144,6 +159,38 @@ mod tests {
         assert!(tracker.is_stale(&spheres, &[], 0.0));
         tracker.mark(&spheres, &[], 0.0);
         assert!(!tracker.is_stale(&spheres, &[], 0.0));
+    }
+
+    #[test]
+    fn a_wall_going_makes_the_lists_stale_at_its_time_and_not_before() {
+        let (_, spheres, mut tracker) = two_spheres();
+        let wall = |remove_at| Wall {
+            shape: WallShape::Plane {
+                point: Vec3::zeros(),
+                normal: Vec3::z(),
+            },
+            material: 0,
+            remove_at,
+        };
+        let walls = [wall(None), wall(Some(0.5)), wall(Some(0.25))];
+        tracker.mark(&spheres, &walls, 0.0);
+        let restored: SkinTracker =
+            serde_json::from_str(&serde_json::to_string(&tracker).unwrap()).unwrap();
+        for t in [tracker.clone(), restored] {
+            assert!(!t.is_stale(&spheres, &walls, 0.2499));
+            assert!(
+                t.is_stale(&spheres, &walls, 0.25),
+                "the gate at 0.25 s went"
+            );
+        }
+        tracker.mark(&spheres, &walls, 0.25);
+        assert!(!tracker.is_stale(&spheres, &walls, 0.4999));
+        assert!(tracker.is_stale(&spheres, &walls, 0.5));
+        tracker.mark(&spheres, &walls, 0.5);
+        assert!(
+            !tracker.is_stale(&spheres, &walls, 1e9),
+            "no wall is left to go"
+        );
     }
 
     #[test]
