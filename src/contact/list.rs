@@ -107,18 +107,10 @@ fn sorted_without_repeats(pairs: Vec<(SphereIndex, u32)>) -> Vec<(SphereIndex, u
         sorted[*slot] = p;
         *slot += 1;
     }
-    let mut kept = 0;
     for bucket in start.windows(2) {
-        let partners = &mut sorted[bucket[0]..bucket[1]];
-        partners.sort_unstable();
-        for k in bucket[0]..bucket[1] {
-            if kept == 0 || sorted[kept - 1] != sorted[k] {
-                sorted[kept] = sorted[k];
-                kept += 1;
-            }
-        }
+        sorted[bucket[0]..bucket[1]].sort_unstable();
     }
-    sorted.truncate(kept);
+    sorted.dedup();
     sorted
 }
 

@@ -20,7 +20,7 @@ pub struct SkinTracker {
     farthest: Option<f64>,
     /// The earliest time at which a wall present at the last rebuild goes, s (infinite when
     /// none will), so that a step need not ask every wall (the flume has thousands of
-    /// roughness spheres); unknown (so every wall asked) after a restore.
+    /// roughness spheres); unknown after a restore, then found from `present` when asked.
     #[serde(skip)]
     next_removal: Option<f64>,
 }
@@ -68,14 +68,10 @@ impl SkinTracker {
     /// the skin since the last build (so a pair may have closed a gap of a whole skin), or the
     /// set of walls present at `t` changed.
     pub fn is_stale(&self, spheres: &SphereSet, walls: &[Wall], t: f64) -> bool {
-        let walls_changed = match self.next_removal {
-            Some(next) => t >= next,
-            None => walls
-                .iter()
-                .zip(&self.present)
-                .any(|(w, &p)| w.is_present(t) != p),
-        };
-        if self.reference.len() != spheres.len() || walls_changed {
+        let next_removal = self
+            .next_removal
+            .unwrap_or_else(|| next_removal(walls, &self.present));
+        if self.reference.len() != spheres.len() || t >= next_removal {
             return true;
         }
         let limit = 0.25 * self.skin * self.skin;
@@ -102,13 +98,19 @@ impl SkinTracker {
         self.reference.clone_from(&spheres.position);
         self.farthest = Some(0.0);
         self.present = walls.iter().map(|w| w.is_present(t)).collect();
-        self.next_removal = Some(
-            walls
-                .iter()
-                .filter_map(|w| w.remove_at.filter(|&r| r > t))
-                .fold(f64::INFINITY, f64::min),
-        );
+        self.next_removal = Some(next_removal(walls, &self.present));
     }
+}
+
+/// The earliest time at which one of the `walls` that are `present` goes, s (infinite when
+/// none will).
+fn next_removal(walls: &[Wall], present: &[bool]) -> f64 {
+    walls
+        .iter()
+        .zip(present)
+        .filter(|(_, &p)| p)
+        .filter_map(|(w, _)| w.remove_at)
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[cfg(test)]
