@@ -1,12 +1,16 @@
 //! The common benchmark (engine issue): a lattice of 10,108 spheres collapsing in a box once
 //! one wall is removed. The same case was timed with LAMMPS, LIGGGHTS and ESyS-Particle on
-//! this kind of machine; the scenario is `scenarios/bench.toml`.
+//! this kind of machine; the scenario is `scenarios/bench.toml`. Any other scenario can be
+//! timed the same way; a flume's (or a column's) from the release of its settled tank, as
+//! `slitflow run` starts it, so that the paper's cases are timed in the state they run in.
 
+use crate::assembly::SettledTank;
 use crate::error::Error;
-use crate::run::prepare;
+use crate::run::{prepare, settled_path};
 use crate::scenario::Scenario;
 use crate::simulation::StageTimes;
 use serde::Serialize;
+use std::path::Path;
 use std::time::Instant;
 
 /// The embedded benchmark scenario.
@@ -29,7 +33,7 @@ pub struct BenchResult {
     pub bodies: usize,
     /// Timed steps.
     pub steps: u64,
-    /// Untimed steps before (settling).
+    /// Untimed steps before (settling, or the simulated time asked to be skipped).
     pub settle_steps: u64,
     /// Wall-clock time of the timed steps, s.
     pub wall_time_s: f64,
@@ -43,15 +47,30 @@ pub struct BenchResult {
     pub stage_times: StageTimes,
 }
 
-/// Settles `scenario` (read from `source`) until its last wall removal (untimed), then
-/// times `steps` steps.
-pub fn run(scenario: &Scenario, source: &str, steps: u64) -> Result<BenchResult, Error> {
-    let (mut sim, _) = prepare(scenario, source)?;
-    let settle = scenario
-        .walls
-        .iter()
-        .filter_map(|w| w.remove_at())
-        .fold(0.0, f64::max);
+/// Runs `scenario` (read from `source`, its relative paths taken from `base_dir`) untimed
+/// for `after` simulated seconds (by default until its last wall removal), then times
+/// `steps` steps. A scenario with an `[assembly]` starts from its settled tank
+/// (`assembly.settled`, which must exist), released as `slitflow run` releases it.
+pub fn run(
+    scenario: &Scenario,
+    source: &str,
+    base_dir: &Path,
+    steps: u64,
+    after: Option<f64>,
+) -> Result<BenchResult, Error> {
+    if let Some(t) = after.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        return Err(Error::Usage(format!(
+            "--after {t}: the untimed lead must be a finite number of seconds, 0 or more"
+        )));
+    }
+    let tank = release_tank(scenario, source, base_dir)?;
+    let (mut sim, _) = prepare(scenario, source, tank.as_ref())?;
+    let settle = after.unwrap_or_else(|| {
+        sim.walls
+            .iter()
+            .filter_map(|w| w.remove_at)
+            .fold(0.0, f64::max)
+    });
     let settle_steps = (settle / scenario.simulation.dt).round() as u64;
     for _ in 0..settle_steps {
         sim.advance()?;
@@ -78,6 +97,34 @@ pub fn run(scenario: &Scenario, source: &str, steps: u64) -> Result<BenchResult,
         peak_memory_bytes: peak_memory(),
         stage_times: sim.times.clone(),
     })
+}
+
+/// The settled tank a scenario with an `[assembly]` is released from (`None` without one):
+/// the file `assembly.settled`, which `slitflow settle` writes; timing the pour instead (a
+/// loose column behind the closed gate) would time another state than the run's.
+fn release_tank(
+    scenario: &Scenario,
+    source: &str,
+    base_dir: &Path,
+) -> Result<Option<SettledTank>, Error> {
+    let Some(assembly) = &scenario.assembly else {
+        return Ok(None);
+    };
+    let why = format!(
+        "bench times the release from the settled tank, which `slitflow settle {source}` writes"
+    );
+    let path = settled_path(assembly, base_dir).ok_or_else(|| {
+        Error::Usage(format!(
+            "{source}: assembly.settled: not given; name the settled tank's file there ({why})"
+        ))
+    })?;
+    if !path.exists() {
+        return Err(Error::Usage(format!(
+            "{source}: assembly.settled: {} does not exist ({why})",
+            path.display()
+        )));
+    }
+    SettledTank::read(&path, scenario).map(Some)
 }
 
 /// Peak resident memory of this process, bytes, from /proc/self/status (Linux).

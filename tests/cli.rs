@@ -175,6 +175,26 @@ fn bench_prints_json() {
     assert_eq!(r["steps"], 200);
     assert_eq!(r["settle_steps"], 15000);
     assert!(r["contacts"].as_u64().unwrap() > 0);
+    let lead = |after: &str| {
+        slitflow(&[
+            "bench",
+            "--json",
+            "--steps",
+            "10",
+            "--scenario",
+            &scenario,
+            "--after",
+            after,
+        ])
+    };
+    let o = lead("0.05");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["settle_steps"], 5000);
+    let o = lead("-0.1");
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("--after -0.1: the untimed lead must be"), "{e}");
 }
 
 /// Runs `scenario` into `out` with extra arguments.

@@ -449,6 +449,44 @@ fn both_searches_find_the_same_candidates_in_a_running_flume() {
     assert_eq!(bvh.wall_pairs, grid.wall_pairs);
 }
 
+/// `slitflow bench --scenario` on a flume times its release from the settled tank, as `run`
+/// starts it: after the timed steps (with or without an untimed lead) its contacts and
+/// candidates are the run's after as many steps.
+///
+/// Regression pinned here: it timed the pour into the tank instead (a loose column behind
+/// the closed gate, with a handful of contacts), not the state the paper's cases run in.
+#[test]
+fn bench_of_a_flume_times_the_release_of_its_settled_tank() {
+    let s = quick(&[]);
+    let steps = 300;
+    let duration = steps as f64 * s.simulation.dt;
+    let ran = release(
+        &quick(&[&format!("simulation.duration={duration}")]),
+        Some(tank()),
+        None,
+    );
+    assert_eq!(ran.steps, steps);
+    assert!(ran.contacts > 1000, "{} contacts", ran.contacts);
+    let mut s = s;
+    s.assembly.as_mut().unwrap().settled = Some(tank().display().to_string());
+    for (timed, after) in [(steps, None), (steps / 3, Some(duration * 2.0 / 3.0))] {
+        let b = slitflow::bench::run(&s, "quick", Path::new("."), timed, after).unwrap();
+        assert_eq!((b.settle_steps, b.steps), (steps - timed, timed));
+        assert_eq!(
+            (b.contacts, b.candidates),
+            (ran.contacts, ran.candidate_pairs),
+            "bench after {after:?} s"
+        );
+    }
+    s.assembly.as_mut().unwrap().settled = Some("no/such/tank.json".into());
+    let e = slitflow::bench::run(&s, "quick", Path::new("."), 10, None).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("assembly.settled: ./no/such/tank.json does not exist"),
+        "{e}"
+    );
+}
+
 #[test]
 fn every_touching_pair_is_a_candidate_at_every_step() {
     let s = quick(&[]);

@@ -153,9 +153,14 @@ pub enum Command {
         /// Timed steps after settling.
         #[arg(long, default_value_t = 10_000)]
         steps: u64,
-        /// Benchmark another scenario instead of the embedded one.
+        /// Benchmark another scenario instead of the embedded one (a flume is timed from
+        /// the release of its settled tank, `assembly.settled`, as `run` starts it).
         #[arg(long)]
         scenario: Option<PathBuf>,
+        /// Simulated seconds run untimed before the timed steps (default: until the
+        /// scenario's last wall removal), for example to time a flume's flowing phase.
+        #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+        after: Option<f64>,
         /// Threads for the step (0: one per core).
         #[arg(long, default_value_t = 1)]
         threads: usize,
@@ -582,7 +587,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             overrides,
         } => {
             let (s, source) = load(Some(&scenario), "", "", &overrides)?;
-            let (_, contact) = run::prepare(&s, &source)?;
+            let (_, contact) = run::prepare(&s, &source, None)?;
             say!(
                 "{}",
                 toml::to_string_pretty(&s).expect("a scenario serialises")
@@ -600,6 +605,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             json,
             steps,
             scenario,
+            after,
             threads: _,
             profile,
             overrides,
@@ -610,7 +616,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                 bench::BENCH_SCENARIO_NAME,
                 &overrides,
             )?;
-            let r = bench::run(&s, &source, steps)?;
+            let r = bench::run(&s, &source, &base_dir(scenario.as_deref()), steps, after)?;
             if json {
                 sayln!(
                     "{}",

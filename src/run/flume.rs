@@ -17,9 +17,10 @@ use crate::measure::deposit::{self, Grains, Profile};
 use crate::measure::{FlumeMonitor, RestDetector};
 use crate::output::Provenance;
 use crate::record::Scene;
-use crate::scenario::{ColumnSpec, FlumeSpec, Scenario, WallSpec};
+use crate::scenario::{AssemblySpec, ColumnSpec, FlumeSpec, Scenario, WallSpec};
 use crate::simulation::Simulation;
 use std::borrow::Cow;
+use std::path::{Path, PathBuf};
 
 /// What a flume run is built from.
 pub struct Layout {
@@ -198,6 +199,12 @@ pub fn settle(
     unreachable!("the last phase returns")
 }
 
+/// The file of the settled tank of `assembly`: `assembly.settled` taken relative to
+/// `base_dir` (the scenario file's folder); `None` when not given.
+pub fn settled_path(assembly: &AssemblySpec, base_dir: &Path) -> Option<PathBuf> {
+    assembly.settled.as_ref().map(|p| base_dir.join(p))
+}
+
 /// The settled tank of the scenario's assembly: read from `assembly.settled` when that file
 /// exists, else settled now (and written there when a path is given).
 fn settled_tank(cx: &Context) -> Result<SettledTank, Error> {
@@ -206,7 +213,7 @@ fn settled_tank(cx: &Context) -> Result<SettledTank, Error> {
         .assembly
         .as_ref()
         .expect("called with an assembly");
-    let path = a.settled.as_ref().map(|p| cx.options.base_dir.join(p));
+    let path = settled_path(a, &cx.options.base_dir);
     if let Some(p) = path.as_ref().filter(|p| p.exists()) {
         eprintln!("slitflow: settled tank from {}", p.display());
         return SettledTank::read(p, cx.scenario);

@@ -5,9 +5,9 @@ mod files;
 mod flume;
 pub mod time_loop;
 
-pub use flume::{layout, settle, Layout};
+pub use flume::{layout, settle, settled_path, Layout};
 
-use crate::assembly;
+use crate::assembly::{self, SettledTank};
 use crate::material::MaterialTable;
 
 use crate::checkpoint::{Checkpoint, Origin, Stage, Writer};
@@ -60,12 +60,17 @@ pub struct RunOutcome {
 }
 
 /// Builds the simulation of a validated scenario read from `source` (for a flume with an
-/// assembly: the poured, unsettled tank) and checks its start for overlaps and its time step
-/// against the shortest contact.
-pub fn prepare(scenario: &Scenario, source: &str) -> Result<(Simulation, ContactTime), Error> {
+/// assembly: released from the settled `tank`, or, without one, the poured, unsettled tank
+/// behind the closed gate) and checks its start for overlaps and its time step against the
+/// shortest contact.
+pub fn prepare(
+    scenario: &Scenario,
+    source: &str,
+    tank: Option<&SettledTank>,
+) -> Result<(Simulation, ContactTime), Error> {
     let mut sim = match scenario.flume_spec() {
         Some(_) => {
-            let l = layout(scenario, None)?;
+            let l = layout(scenario, tank)?;
             Simulation::with_layout(scenario, l.templates, l.walls)
         }
         None => Simulation::new(scenario),
