@@ -20,7 +20,8 @@ pub struct SkinTracker {
     farthest: Option<f64>,
     /// The earliest time at which a wall present at the last rebuild goes, s (infinite when
     /// none will), so that a step need not ask every wall (the flume has thousands of
-    /// roughness spheres); unknown after a restore, then found from `present` when asked.
+    /// roughness spheres); unknown after a restore until [`SkinTracker::resume`], and found
+    /// from `present` at every step while unknown.
     #[serde(skip)]
     next_removal: Option<f64>,
 }
@@ -90,6 +91,13 @@ impl SkinTracker {
                 .reduce(|| 0.0, f64::max)
         });
         farthest > limit
+    }
+
+    /// Finds again, after a restore, what the file leaves out of the `walls`: the earliest
+    /// time one of those present at the last rebuild goes. Without it every step until the
+    /// next rebuild asks every wall.
+    pub fn resume(&mut self, walls: &[Wall]) {
+        self.next_removal = Some(next_removal(walls, &self.present));
     }
 
     /// Records a rebuild at the current positions and time `t`.
@@ -178,7 +186,11 @@ mod tests {
         tracker.mark(&spheres, &walls, 0.0);
         let restored: SkinTracker =
             serde_json::from_str(&serde_json::to_string(&tracker).unwrap()).unwrap();
-        for t in [tracker.clone(), restored] {
+        assert_eq!(restored.next_removal, None, "not in the file");
+        let mut resumed = restored.clone();
+        resumed.resume(&walls);
+        assert_eq!(resumed.next_removal, Some(0.25));
+        for t in [tracker.clone(), restored, resumed] {
             assert!(!t.is_stale(&spheres, &walls, 0.2499));
             assert!(
                 t.is_stale(&spheres, &walls, 0.25),

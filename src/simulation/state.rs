@@ -56,6 +56,7 @@ impl Simulation {
         self.sphere_contacts = state.sphere_contacts;
         self.wall_contacts = state.wall_contacts;
         self.detector.tracker = state.tracker;
+        self.detector.tracker.resume(&self.walls);
         self.ledger = state.ledger;
         self.step = state.step;
         self.renumber_to(state.numbering);
