@@ -4,6 +4,7 @@
 
 use super::law::{tangential::History, PairParams};
 use crate::body::SphereIndex;
+use crate::parallel::piece;
 use rayon::prelude::*;
 
 /// Candidate pairs of a sphere (first) with a partner (second: another sphere of higher index,
@@ -59,59 +60,100 @@ impl ContactList {
         self.pairs = pairs;
     }
 
-    /// Replaces the candidates by `pairs` (any order; repeats are dropped), mixing
-    /// coefficients with `params` and keeping the history of every pair that was already a
-    /// candidate. Mixing runs on the pool's threads; the list is the same on any number of
-    /// them.
+    /// Replaces the candidates by `pairs` (any order; repeats are dropped), keeping the
+    /// coefficients and the history of every pair that was already a candidate and mixing
+    /// coefficients with `params` for the others (a pair's coefficients are mixed from its
+    /// spheres' radii, bodies' masses and materials, none of which changes during a run).
+    /// The new list is merged with the old one, and the new pairs mixed, on the pool's
+    /// threads, one stretch of the list each; the list is the same on any number of them.
     pub fn replace(
         &mut self,
         pairs: Vec<(SphereIndex, u32)>,
         params: impl Fn(SphereIndex, u32) -> PairParams + Sync,
     ) {
         let pairs = sorted_without_repeats(pairs);
-        let mut history = Vec::with_capacity(pairs.len());
-        let mut old = 0;
-        for pair in &pairs {
-            while old < self.pairs.len() && self.pairs[old] < *pair {
-                old += 1;
-            }
-            let kept = old < self.pairs.len() && self.pairs[old] == *pair;
-            history.push(if kept {
-                self.history[old]
-            } else {
-                History::default()
-            });
+        let old = (&self.pairs[..], &self.params[..], &self.history[..]);
+        let stretches: Vec<(Vec<PairParams>, Vec<History>)> = pairs
+            .par_chunks(piece(pairs.len()))
+            .map(|stretch| {
+                let mut k = old.0.partition_point(|p| *p < stretch[0]);
+                let mut kept = (
+                    Vec::with_capacity(stretch.len()),
+                    Vec::with_capacity(stretch.len()),
+                );
+                for pair in stretch {
+                    while k < old.0.len() && old.0[k] < *pair {
+                        k += 1;
+                    }
+                    let (p, h) = if k < old.0.len() && old.0[k] == *pair {
+                        (old.1[k], old.2[k])
+                    } else {
+                        (params(pair.0, pair.1), History::default())
+                    };
+                    kept.0.push(p);
+                    kept.1.push(h);
+                }
+                kept
+            })
+            .collect();
+        let (mut params, mut history) = (
+            Vec::with_capacity(pairs.len()),
+            Vec::with_capacity(pairs.len()),
+        );
+        for (p, h) in stretches {
+            params.extend(p);
+            history.extend(h);
         }
-        self.params = pairs.par_iter().map(|&(a, b)| params(a, b)).collect();
+        self.params = params;
         self.history = history;
         self.pairs = pairs;
     }
 }
 
-/// `pairs` sorted, each once: counted into one bucket per first sphere, then each bucket
-/// (a sphere's few partners) sorted. Linear in the pairs where a comparison sort of the
-/// whole list was a tenth of a rebuild's time in the flume.
+/// `pairs` sorted, each once. The first spheres are cut into one range per thread of the
+/// pool; each thread takes its range's pairs, counts them into one bucket per first sphere,
+/// sorts each bucket (a sphere's few partners) and drops repeats (a repeat has the same first
+/// sphere), and the ranges are joined in order. Linear in the pairs where a comparison sort
+/// of the whole list was a tenth of a rebuild's time in the flume, and the same on any
+/// number of threads.
 fn sorted_without_repeats(pairs: Vec<(SphereIndex, u32)>) -> Vec<(SphereIndex, u32)> {
     let firsts = pairs.iter().map(|p| p.0 as usize + 1).max().unwrap_or(0);
-    let mut start = vec![0usize; firsts + 1];
-    for &(a, _) in &pairs {
-        start[a as usize + 1] += 1;
+    let span = piece(firsts);
+    let mut ranges: Vec<Vec<(SphereIndex, u32)>> = (0..firsts.div_ceil(span))
+        .into_par_iter()
+        .map(|c| {
+            let range = c * span..((c + 1) * span).min(firsts);
+            let mine = || {
+                pairs
+                    .iter()
+                    .filter(|p| range.contains(&(p.0 as usize)))
+                    .map(|&p| (p.0 as usize - range.start, p))
+            };
+            let mut start = vec![0usize; range.len() + 1];
+            for (a, _) in mine() {
+                start[a + 1] += 1;
+            }
+            for i in 1..start.len() {
+                start[i] += start[i - 1];
+            }
+            let mut next = start.clone();
+            let mut sorted = vec![(0, 0); start[range.len()]];
+            for (a, p) in mine() {
+                sorted[next[a]] = p;
+                next[a] += 1;
+            }
+            for bucket in start.windows(2) {
+                sorted[bucket[0]..bucket[1]].sort_unstable();
+            }
+            sorted.dedup();
+            sorted
+        })
+        .collect();
+    if ranges.len() == 1 {
+        ranges.pop().expect("one range")
+    } else {
+        ranges.concat()
     }
-    for i in 1..start.len() {
-        start[i] += start[i - 1];
-    }
-    let mut next = start.clone();
-    let mut sorted = vec![(0, 0); pairs.len()];
-    for p in pairs {
-        let slot = &mut next[p.0 as usize];
-        sorted[*slot] = p;
-        *slot += 1;
-    }
-    for bucket in start.windows(2) {
-        sorted[bucket[0]..bucket[1]].sort_unstable();
-    }
-    sorted.dedup();
-    sorted
 }
 
 #[cfg(test)]
@@ -136,6 +178,16 @@ mod tests {
         expected.dedup();
         assert_eq!(sorted_without_repeats(pairs), expected);
         assert_eq!(sorted_without_repeats(Vec::new()), Vec::new());
+        let many: Vec<(u32, u32)> = (0..5000).map(|i| ((i * 7919) % 1500, i % 3)).collect();
+        let mut expected = many.clone();
+        expected.sort_unstable();
+        expected.dedup();
+        assert!(expected.len() < many.len(), "the list has repeats");
+        for threads in [1, 2, 3] {
+            let sorted =
+                crate::parallel::with_threads(threads, || sorted_without_repeats(many.clone()));
+            assert_eq!(sorted.unwrap(), expected, "{threads} threads");
+        }
     }
 
     #[test]
@@ -150,6 +202,49 @@ mod tests {
         assert_eq!(list.history[0].force, Vec3::zeros());
         assert_eq!(list.history[1].force, Vec3::new(1.0, 2.0, 3.0));
         assert_eq!(list.history[2].force, Vec3::new(4.0, 5.0, 6.0));
+    }
+
+    #[test]
+    fn a_pair_kept_across_a_rebuild_keeps_its_coefficients_and_a_new_one_is_mixed() {
+        let mixed = |kn: f64| {
+            move |a: u32, b: u32| PairParams {
+                kn,
+                ks: (10 * a + b) as f64,
+                ..PairParams::default()
+            }
+        };
+        let old: Vec<(u32, u32)> = (0..3000).map(|i| (i / 3, i % 3 + 1000)).collect();
+        let new: Vec<(u32, u32)> = (0..3000).map(|i| (i / 2, i % 2 + 1000)).collect();
+        for threads in [1, 2, 3] {
+            let list = crate::parallel::with_threads(threads, || {
+                let mut list = ContactList::default();
+                list.replace(old.clone(), mixed(1.0));
+                for (k, h) in list.history.iter_mut().enumerate() {
+                    h.force = Vec3::new(k as f64, 0.0, 0.0);
+                }
+                list.replace(new.clone(), mixed(2.0));
+                list
+            })
+            .unwrap();
+            assert_eq!(list.pairs, new, "{threads} threads");
+            for (k, &(a, b)) in list.pairs.iter().enumerate() {
+                let was = old.iter().position(|&p| p == (a, b));
+                let (kn, force) = match was {
+                    Some(i) => (1.0, i as f64),
+                    None => (2.0, 0.0),
+                };
+                let p = &list.params[k];
+                assert_eq!(
+                    (p.kn, p.ks),
+                    (kn, (10 * a + b) as f64),
+                    "pair {k}, {threads} threads"
+                );
+                assert_eq!(
+                    list.history[k].force.x, force,
+                    "pair {k}, {threads} threads"
+                );
+            }
+        }
     }
 
     #[test]

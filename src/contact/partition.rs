@@ -9,9 +9,11 @@
 //! is shared. Each piece's share of the work is given by the threads' measured paces
 //! ([`super::balance::Balance`]).
 
+use super::incidence::Incidence;
 use super::ContactList;
 use crate::math::Vec3;
-use crate::parallel::CHUNK;
+use crate::parallel::{piece, CHUNK};
+use rayon::prelude::*;
 
 /// The work of integrating a body, in units of the work of a candidate pair that does not
 /// touch (measured on the common benchmark).
@@ -35,6 +37,8 @@ pub struct Partition {
     shared: Vec<bool>,
     /// The shared bodies, ascending.
     shared_bodies: Vec<usize>,
+    /// The contacts acting on each shared body.
+    incidence: Incidence,
     /// The work of each piece's bodies, in the units of [`BODY_WORK`] and [`TOUCHING_WORK`].
     work: Vec<f64>,
 }
@@ -64,13 +68,7 @@ impl Partition {
         let body = |s: u32| owner[s as usize] as usize;
         let pieces = rayon::current_num_threads().min(bodies).max(1);
         let shares = shares(pieces);
-        let mut work = vec![BODY_WORK; bodies];
-        for list in [sphere_list, wall_list] {
-            for (&(s, _), h) in list.pairs.iter().zip(&list.history) {
-                let touching = h.force != Vec3::zeros();
-                work[body(s)] += if touching { TOUCHING_WORK } else { 1.0 };
-            }
-        }
+        let work = body_work(bodies, owner, [sphere_list, wall_list]);
         let total: f64 = work.iter().sum();
         let mut body_cuts = vec![0];
         let (mut done, mut due) = (0.0, total * shares[0]);
@@ -93,27 +91,43 @@ impl Partition {
             cuts
         };
         let (sphere_cuts, wall_cuts) = (cut(sphere_pairs), cut(wall_pairs));
-        let mut shared = vec![false; bodies];
-        let mut mark = |pairs: &[(u32, u32)], cuts: &[usize], both: bool| {
-            for t in 0..pieces {
+        let strangers: Vec<usize> = (0..pieces)
+            .into_par_iter()
+            .flat_map_iter(|t| {
                 let own = body_cuts[t]..body_cuts[t + 1];
-                for &(a, b) in &pairs[cuts[t]..cuts[t + 1]] {
-                    for x in [Some(body(a)), both.then(|| body(b))].into_iter().flatten() {
-                        if !own.contains(&x) {
-                            shared[x] = true;
+                let mut outside = Vec::new();
+                for (pairs, cuts, both) in [
+                    (sphere_pairs, &sphere_cuts, true),
+                    (wall_pairs, &wall_cuts, false),
+                ] {
+                    for &(a, b) in &pairs[cuts[t]..cuts[t + 1]] {
+                        for x in [Some(body(a)), both.then(|| body(b))].into_iter().flatten() {
+                            if !own.contains(&x) {
+                                outside.push(x);
+                            }
                         }
                     }
                 }
-            }
+                outside
+            })
+            .collect();
+        let mut shared = vec![false; bodies];
+        for x in strangers {
+            shared[x] = true;
+        }
+        let shared_bodies: Vec<usize> = (0..bodies).filter(|&b| shared[b]).collect();
+        let incidence = if shared_bodies.is_empty() {
+            Incidence::default()
+        } else {
+            Incidence::new(&shared, owner, sphere_pairs, wall_pairs)
         };
-        mark(sphere_pairs, &sphere_cuts, true);
-        mark(wall_pairs, &wall_cuts, false);
         Self {
             threads: rayon::current_num_threads(),
             sphere_pairs: sphere_cuts,
             wall_pairs: wall_cuts,
-            shared_bodies: (0..bodies).filter(|&b| shared[b]).collect(),
+            shared_bodies,
             shared,
+            incidence,
             work: body_cuts
                 .windows(2)
                 .map(|c| work[c[0]..c[1]].iter().sum())
@@ -146,10 +160,38 @@ impl Partition {
         &self.shared_bodies
     }
 
+    /// The contacts acting on each shared body, in pair order.
+    pub fn incidence(&self) -> &Incidence {
+        &self.incidence
+    }
+
     /// The work of each piece, in the units of the work model.
     pub fn work(&self) -> &[f64] {
         &self.work
     }
+}
+
+/// The work of each of `bodies` bodies in the units of the work model: its integration, and
+/// the candidate pairs of `lists` whose first sphere (owned by `owner`) it owns. The pairs are
+/// sorted by their first sphere and a body's spheres are consecutive, so each thread's range
+/// of bodies reads its own range of pairs, in order.
+fn body_work(bodies: usize, owner: &[u32], lists: [&ContactList; 2]) -> Vec<f64> {
+    let body = |s: u32| owner[s as usize] as usize;
+    let mut work = vec![BODY_WORK; bodies];
+    let span = piece(bodies);
+    work.par_chunks_mut(span).enumerate().for_each(|(c, work)| {
+        let first = c * span;
+        let range = first..first + work.len();
+        for list in lists {
+            let from = list.pairs.partition_point(|p| body(p.0) < range.start);
+            let to = list.pairs.partition_point(|p| body(p.0) < range.end);
+            for (&(s, _), h) in list.pairs[from..to].iter().zip(&list.history[from..to]) {
+                let touching = h.force != Vec3::zeros();
+                work[body(s) - first] += if touching { TOUCHING_WORK } else { 1.0 };
+            }
+        }
+    });
+    work
 }
 
 #[cfg(test)]
@@ -212,6 +254,20 @@ mod tests {
         let mut shared = vec![0, 100];
         shared.extend(256..300);
         assert_eq!(p.shared_bodies(), &shared[..]);
+        // The shared bodies' contacts are listed, sphere pairs first; the others' are not.
+        let of = |b| {
+            p.incidence()
+                .of(b)
+                .map(|i| (i.pair, i.wall, i.second))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(of(0), [(0, false, false), (0, true, false)]);
+        assert_eq!(
+            of(100),
+            [(99, false, true), (100, false, false), (1, true, false)]
+        );
+        assert_eq!(of(257), [(256, false, true), (257, false, false)]);
+        assert_eq!(of(101), [], "not shared");
     }
 
     #[test]

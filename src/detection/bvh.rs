@@ -12,8 +12,11 @@ use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhLeafUpdateStatus, BvhW
 use rayon::prelude::*;
 
 /// A tree is refitted to the moved spheres at most this many times in a row before it is
-/// built again (refitting keeps its shape, which loosens as the spheres mix).
-const REFITS_PER_BUILD: u32 = 8;
+/// built again (refitting keeps its shape, which loosens as the spheres mix). In the flowing
+/// half-width paper case a tree refitted 150 to 175 times was traversed as fast as one built
+/// afresh at the same positions (9.9 against 10.4 ms, two threads), while parry's binned build
+/// takes about 14 ms on one thread; the tree is built again at every renumbering anyway.
+const REFITS_PER_BUILD: u32 = 128;
 
 /// parry BVH search.
 #[derive(Default)]

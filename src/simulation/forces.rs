@@ -3,7 +3,7 @@
 //! The pass is cut among the threads by a [`Partition`]: each thread evaluates its pieces of
 //! the two candidate lists in pair order and adds every force straight onto the bodies only
 //! its pairs touch; the few bodies touched from two pieces sum their pairs' stored forces
-//! afterwards, in the integration's pass ([`SharedLoads`], through [`Incidence`]). Every
+//! afterwards, in the integration's pass ([`SharedLoads`], through the partition's [`Incidence`]). Every
 //! body adds its sphere-sphere pairs in pair order, then its sphere-wall pairs, and the
 //! energy totals are added chunk by chunk in chunk order (the pieces start at whole chunks):
 //! any number of threads, and any cut, gives the same bits.
@@ -426,17 +426,17 @@ pub(super) struct SharedLoads<'a> {
 }
 
 impl<'a> SharedLoads<'a> {
-    /// The shared bodies of `partition`, with the contacts acting on each (`incidence`) and
-    /// the stored forces of the two lists; `None` when no body is shared (one thread).
+    /// The shared bodies of `partition`, with the contacts acting on each
+    /// ([`Partition::incidence`]) and the stored forces of the two lists; `None` when no body
+    /// is shared (one thread).
     pub(super) fn new(
         partition: &'a Partition,
-        incidence: &'a Incidence,
         pairs: &'a [PairForce],
         walls: &'a [PairForce],
     ) -> Option<Self> {
         Some(Self {
             shared: partition.shared()?,
-            incidence,
+            incidence: partition.incidence(),
             pairs,
             walls,
         })
@@ -468,12 +468,7 @@ impl<'a> SharedLoads<'a> {
 /// now ([`SharedLoads`]); the integration sums them again to the same bits, and on one
 /// thread nothing is shared.
 pub(super) fn complete_shared(sim: &mut Simulation) {
-    let Some(loads) = SharedLoads::new(
-        &sim.partition,
-        &sim.incidence,
-        &sim.pair_forces,
-        &sim.wall_forces,
-    ) else {
+    let Some(loads) = SharedLoads::new(&sim.partition, &sim.pair_forces, &sim.wall_forces) else {
         return;
     };
     let bodies = &mut sim.bodies;

@@ -14,7 +14,6 @@ pub use state::SimState;
 use crate::assembly;
 use crate::body::{BodySet, BodyTemplate, SphereSet};
 use crate::contact::balance::Balance;
-use crate::contact::incidence::Incidence;
 use crate::contact::partition::Partition;
 use crate::contact::ContactList;
 use crate::detection::{Detector, GridSearch, Search, SkinTracker};
@@ -82,7 +81,6 @@ pub struct Simulation {
     pub step: u64,
     /// Wall-clock time per stage so far.
     pub times: StageTimes,
-    incidence: Incidence,
     partition: Partition,
     balance: Balance,
     pair_forces: Vec<PairForce>,
@@ -160,7 +158,6 @@ impl Simulation {
             dt: scenario.simulation.dt,
             step: 0,
             times: StageTimes::default(),
-            incidence: Incidence::default(),
             partition: Partition::default(),
             balance: Balance::default(),
             pair_forces: Vec::new(),
@@ -216,15 +213,9 @@ impl Simulation {
         forces::wall_loads(self, walls)
     }
 
-    /// Indexes the candidate lists after they changed: which pairs act on each body, and
-    /// the cut among threads (made again at the next force pass).
-    fn index_contacts(&mut self) {
-        self.incidence.rebuild(
-            self.bodies.len(),
-            &self.spheres,
-            &self.sphere_contacts.pairs,
-            &self.wall_contacts.pairs,
-        );
+    /// Drops the cut among threads after the candidate lists changed: the next force pass
+    /// cuts them again, with the table of the shared bodies' contacts.
+    fn forget_cut(&mut self) {
         self.partition = Partition::default();
     }
 

@@ -10,10 +10,10 @@ pub struct StageTimes {
     pub detect: Duration,
     /// Of stage 1: the search's trees or cells and the pairs they propose.
     pub search: Duration,
-    /// Of stage 1: the lists' sorting, history carried over, coefficients mixed, the
-    /// incidence table.
+    /// Of stage 1: the lists' sorting, history carried over, coefficients mixed.
     pub lists: Duration,
-    /// Stage 2: contact forces and their gathering onto bodies.
+    /// Stage 2: contact forces and their gathering onto bodies (with the cut among threads
+    /// after a rebuild, and its table of the shared bodies' contacts).
     pub forces: Duration,
     /// Stage 3: energy samples.
     pub measure: Duration,

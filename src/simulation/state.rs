@@ -61,6 +61,6 @@ impl Simulation {
         self.step = state.step;
         self.renumber_to(state.numbering);
         self.evaluated = None;
-        self.index_contacts();
+        self.forget_cut();
     }
 }

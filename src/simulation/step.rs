@@ -76,12 +76,7 @@ impl Simulation {
         self.check_overlap()?;
         self.check_domain()?;
         let start = Instant::now();
-        let shared = SharedLoads::new(
-            &self.partition,
-            &self.incidence,
-            &self.pair_forces,
-            &self.wall_forces,
-        );
+        let shared = SharedLoads::new(&self.partition, &self.pair_forces, &self.wall_forces);
         let bad = integrate(
             &mut self.bodies,
             &self.gravity,
@@ -255,7 +250,7 @@ impl Simulation {
             let wall = &walls[w as usize];
             mix(s, &wall.partner(), wall.material)
         });
-        self.index_contacts();
+        self.forget_cut();
         StageTimes::lap(&mut self.times.lists, start);
     }
 }
