@@ -175,6 +175,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         pair_forces,
         wall_forces,
         dt,
+        times,
         ..
     } = sim;
     let (spheres, walls, dt) = (&*spheres, &*walls, *dt);
@@ -208,6 +209,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         dt,
     };
     if balance.rebalance(partition.work()) || !partition.fits(force.len()) {
+        let start = Instant::now();
         *partition = Partition::new(
             force.len(),
             &spheres.body,
@@ -215,6 +217,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
             |pieces| balance.shares(pieces),
         );
         balance.start(partition.work().len());
+        times.cut += start.elapsed();
     }
     pair_forces.resize(sphere_contacts.len(), PairForce::default());
     wall_forces.resize(wall_contacts.len(), PairForce::default());
@@ -516,6 +519,23 @@ mod tests {
             )
         })
         .unwrap()
+    }
+
+    #[test]
+    fn the_cut_is_timed_as_part_of_the_forces() {
+        let s = parse_str(COLUMN_COLLAPSE, "<test>").unwrap();
+        for threads in [1, 2] {
+            let times = crate::parallel::with_threads(threads, || {
+                let mut sim = Simulation::new(&s);
+                sim.integrate().unwrap();
+                sim.times.clone()
+            })
+            .unwrap();
+            assert!(
+                times.cut > std::time::Duration::ZERO && times.cut <= times.forces,
+                "{threads} threads: {times:?}"
+            );
+        }
     }
 
     #[test]

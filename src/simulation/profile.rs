@@ -12,12 +12,15 @@ pub struct StageTimes {
     pub search: Duration,
     /// Of stage 1: the lists' sorting, history carried over, coefficients mixed.
     pub lists: Duration,
-    /// Stage 2: contact forces and their gathering onto bodies (with the cut among threads
-    /// after a rebuild, and its table of the shared bodies' contacts).
+    /// Stage 2: contact forces and their gathering onto bodies.
     pub forces: Duration,
+    /// Of stage 2: the cut of the pass among threads, made after a rebuild and when the
+    /// threads' paces drift apart, with its table of the shared bodies' contacts.
+    pub cut: Duration,
     /// Stage 3: energy samples.
     pub measure: Duration,
-    /// Stage 4: integration (with the loads of the bodies shared between the threads'
+    /// Stage 4: the guards' checks of the state (deepest overlap, bodies outside the
+    /// domain), integration (with the loads of the bodies shared between the threads'
     /// pieces of the force pass) and sphere placement.
     pub integrate: Duration,
 }
@@ -39,9 +42,10 @@ impl fmt::Display for StageTimes {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let total = self.total().as_secs_f64().max(1e-12);
         let detect = [("search", self.search), ("lists", self.lists)];
+        let forces = [("cut", self.cut)];
         for (name, d, parts) in [
             ("detect", self.detect, &detect[..]),
-            ("forces", self.forces, &[]),
+            ("forces", self.forces, &forces[..]),
             ("measure", self.measure, &[]),
             ("integrate", self.integrate, &[]),
         ] {

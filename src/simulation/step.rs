@@ -9,7 +9,8 @@
 //! 3. **measure**: the energy ledger books this step's losses; a sample of E_p, E_k and
 //!    E_s, when asked for, is taken here, before the integration, so every term refers to
 //!    the same state;
-//! 4. **integrate**: symplectic Euler to the next step.
+//! 4. **integrate**: the guards check the state (deepest overlap, bodies outside the domain),
+//!    then symplectic Euler to the next step.
 //!
 //! Recording (time series, summaries) is done by the caller from [`Simulation::sample`].
 
@@ -73,9 +74,9 @@ impl Simulation {
     /// (run first if it was not). Fails on a non-finite state, naming the body and step.
     pub fn integrate(&mut self) -> Result<(), Error> {
         self.evaluate();
+        let start = Instant::now();
         self.check_overlap()?;
         self.check_domain()?;
-        let start = Instant::now();
         let shared = SharedLoads::new(&self.partition, &self.pair_forces, &self.wall_forces);
         let bad = integrate(
             &mut self.bodies,
