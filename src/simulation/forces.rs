@@ -11,7 +11,7 @@
 //! pass is cut again when the threads' paces drift apart
 //! ([`crate::contact::balance::Balance`]).
 
-use super::Simulation;
+use super::{Simulation, StageTimes};
 use crate::body::{BodySet, SphereSet};
 use crate::contact::incidence::Incidence;
 use crate::contact::kernel::{sphere_sphere, ContactGeometry};
@@ -217,7 +217,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
             |pieces| balance.shares(pieces),
         );
         balance.start(partition.work().len());
-        times.cut += start.elapsed();
+        StageTimes::lap(&mut times.cut, start);
     }
     pair_forces.resize(sphere_contacts.len(), PairForce::default());
     wall_forces.resize(wall_contacts.len(), PairForce::default());
