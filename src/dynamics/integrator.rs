@@ -2,9 +2,31 @@
 //! kicked by the force of this step, then the position drifts with the new velocity.
 
 use crate::body::BodySet;
+use crate::geometry::Domain;
 use crate::math::Vec3;
 use crate::parallel::piece;
 use rayon::prelude::*;
+
+/// What the guards ask of a step's new state (REFERENCE.md section 1 gives the model; the
+/// guards are slitflow's own): a body faster than `max_speed` (m/s) stops the run, and a
+/// moving body's centre must stay in `domain` (m).
+#[derive(Debug, Clone, Copy)]
+pub struct Limits<'a> {
+    /// Largest speed of a body, m/s.
+    pub max_speed: f64,
+    /// The box the bodies' centres must stay in, m.
+    pub domain: &'a Domain,
+}
+
+/// What the guards found in the new state.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Verdict {
+    /// The first body whose new state is not finite or whose speed exceeds the limit, with
+    /// its speed (m/s; not finite for the former).
+    pub bad: Option<(usize, f64)>,
+    /// True when the new centre of a moving body lies outside the domain.
+    pub outside: bool,
+}
 
 /// Advances every body by `dt` s under its accumulated force and torque and `gravity`
 /// (m/s^2): v += (F / m + g) dt, x += v dt (paper Eq. 1); L += M dt, then the orientation
@@ -12,15 +34,15 @@ use rayon::prelude::*;
 /// Frozen bodies stay where they are. `shared(i, x)` gives the force (N) and the torque about
 /// the centre of mass at `x` (N m) of a body whose load the force pass left to be summed here
 /// (`None` for the others): it is written into the body's force and torque first, on the
-/// thread that integrates the body. Returns the first body whose new state is not finite or
-/// whose speed exceeds `max_speed` (m/s), with its speed (not finite for the former).
+/// thread that integrates the body. The new state is checked against `limits` in the same
+/// pass ([`Verdict`]).
 pub fn integrate(
     bodies: &mut BodySet,
     gravity: &Vec3,
-    max_speed: f64,
+    limits: Limits,
     dt: f64,
     shared: impl Fn(usize, &Vec3) -> Option<(Vec3, Vec3)> + Sync,
-) -> Option<(usize, f64)> {
+) -> Verdict {
     let BodySet {
         position,
         velocity,
@@ -46,8 +68,8 @@ pub fn integrate(
     )
         .into_par_iter()
         .enumerate()
-        .filter_map(|(c, (x, v, q, l, w, f, t))| {
-            let mut first_bad = None;
+        .map(|(c, (x, v, q, l, w, f, t))| {
+            let mut verdict = Verdict::default();
             for j in 0..x.len() {
                 let i = c * span + j;
                 if let Some((force, torque)) = shared(i, &x[j]) {
@@ -60,16 +82,20 @@ pub fn integrate(
                 x[j] += v[j] * dt;
                 l[j] += t[j] * dt;
                 w[j] = rotor[i].turn(&mut q[j], &l[j], dt);
-                if first_bad.is_none() {
+                verdict.outside |= !limits.domain.contains(&x[j]);
+                if verdict.bad.is_none() {
                     let speed2 = v[j].norm_squared();
                     if !(x[j].sum() + speed2 + w[j].sum()).is_finite() {
-                        first_bad = Some((i, f64::NAN));
-                    } else if speed2 > max_speed * max_speed {
-                        first_bad = Some((i, speed2.sqrt()));
+                        verdict.bad = Some((i, f64::NAN));
+                    } else if speed2 > limits.max_speed * limits.max_speed {
+                        verdict.bad = Some((i, speed2.sqrt()));
                     }
                 }
             }
-            first_bad
+            verdict
         })
-        .min_by_key(|&(i, _)| i)
+        .reduce(Verdict::default, |a, b| Verdict {
+            bad: a.bad.or(b.bad),
+            outside: a.outside | b.outside,
+        })
 }

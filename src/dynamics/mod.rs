@@ -3,5 +3,5 @@
 mod integrator;
 mod rotation;
 
-pub use integrator::integrate;
+pub use integrator::{integrate, Limits, Verdict};
 pub use rotation::Rotor;

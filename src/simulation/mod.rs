@@ -91,6 +91,10 @@ pub struct Simulation {
     deepest: Deepest,
     guards: GuardSpec,
     domain: Domain,
+    /// False when the last integration found every moving body's new centre inside
+    /// [`Simulation::domain`]; true before the first and after a restore, when the bodies
+    /// were put where no integration checked them.
+    may_be_outside: bool,
     max_speed: f64,
     initial_mass: f64,
     numbering: Numbering,
@@ -171,6 +175,7 @@ impl Simulation {
             deepest: Deepest::default(),
             guards: scenario.guards.clone(),
             domain,
+            may_be_outside: true,
             max_speed,
             initial_mass: bodies.total_mass(),
             numbering,

@@ -61,6 +61,7 @@ impl Simulation {
         self.step = state.step;
         self.renumber_to(state.numbering);
         self.evaluated = None;
+        self.may_be_outside = true;
         self.forget_cut();
     }
 }

@@ -17,7 +17,7 @@
 use super::forces::{self, SharedLoads};
 use super::{DeepestContact, Simulation, StageTimes, Touching};
 use crate::contact::law::{PairParams, Partner, Side};
-use crate::dynamics::integrate;
+use crate::dynamics::{integrate, Limits};
 use crate::energy::EnergySample;
 use crate::error::Error;
 use crate::math::Vec3;
@@ -78,13 +78,14 @@ impl Simulation {
         self.check_overlap()?;
         self.check_domain()?;
         let shared = SharedLoads::new(&self.partition, &self.pair_forces, &self.wall_forces);
-        let bad = integrate(
-            &mut self.bodies,
-            &self.gravity,
-            self.max_speed,
-            self.dt,
-            |b, x| shared.as_ref()?.of(b, x),
-        );
+        let limits = Limits {
+            max_speed: self.max_speed,
+            domain: &self.domain,
+        };
+        let verdict = integrate(&mut self.bodies, &self.gravity, limits, self.dt, |b, x| {
+            shared.as_ref()?.of(b, x)
+        });
+        self.may_be_outside = verdict.outside;
         let moved = self
             .spheres
             .update_positions(&self.bodies, self.detector.tracker.reference());
@@ -92,7 +93,7 @@ impl Simulation {
         StageTimes::lap(&mut self.times.integrate, start);
         self.evaluated = None;
         self.step += 1;
-        match bad {
+        match verdict.bad {
             Some((body, speed)) => Err(Error::Unstable {
                 step: self.step,
                 body: self.numbering.scenario_body(body),
@@ -150,7 +151,12 @@ impl Simulation {
     /// Checks every moving body's centre against the domain: under `guards.on_escape =
     /// "stop"` the first body outside fails the step, naming it; under "continue" each is
     /// frozen where it is, its kinetic energy booked as escaped, and reported on stderr.
+    /// The integration that made the state checked its new centres in its own pass: when it
+    /// found every moving one inside, there is nothing to scan.
     fn check_domain(&mut self) -> Result<(), Error> {
+        if !self.may_be_outside {
+            return Ok(());
+        }
         let d = self.domain;
         let (position, frozen) = (&self.bodies.position, &self.bodies.frozen);
         let escapes = |(x, frozen): (&Vec3, &bool)| !(*frozen | d.contains(x));
@@ -253,5 +259,34 @@ impl Simulation {
         });
         self.forget_cut();
         StageTimes::lap(&mut self.times.lists, start);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::error::Error;
+    use crate::math::Vec3;
+    use crate::scenario::{parse_str, COLUMN_COLLAPSE};
+    use crate::simulation::Simulation;
+
+    #[test]
+    fn a_body_restored_outside_the_domain_is_caught() {
+        let s = parse_str(COLUMN_COLLAPSE, "<test>").unwrap();
+        let mut sim = Simulation::new(&s);
+        sim.advance().unwrap();
+        let mut state = sim.state();
+        sim.advance().unwrap();
+        // Put where no integration checked it: the first body, far outside.
+        let far = sim.domain().max + Vec3::repeat(1.0);
+        state.bodies.position[0] = far;
+        sim.restore(state);
+        let body = sim.numbering.scenario_body(0);
+        match sim.advance() {
+            Err(Error::Unstable { body: b, what, .. }) => {
+                assert_eq!(b, body);
+                assert!(what.contains("left the domain"), "{what}");
+            }
+            other => panic!("the restored escape went unseen: {other:?}"),
+        }
     }
 }
