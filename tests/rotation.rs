@@ -1,10 +1,12 @@
 //! Torque-free rotation of a clump spinning off its principal axes (engine issue, test 3):
 //! kinetic energy and angular momentum conserved to 1e-6 over 1e5 steps, while the angular
-//! velocity itself wanders (the body tumbles).
+//! velocity itself wanders (the body tumbles); and a single sphere left unturned
+//! (`simulation.sphere_orientation = false`) moves as one turned.
 
 use crate::common::{rel, single_body};
 use slitflow::body::BodySet;
 use slitflow::math::Vec3;
+use slitflow::scenario::{parse_str, COLUMN_COLLAPSE};
 use slitflow::simulation::Simulation;
 
 /// Angular momentum from the angular velocity and orientation alone: L = R I R^T omega.
@@ -46,5 +48,64 @@ fn torque_free_clump_keeps_energy_and_angular_momentum() {
     assert!(
         wander > 0.3,
         "the angular velocity turned by at most {wander} rad: the clump did not tumble"
+    );
+}
+
+/// `simulation.sphere_orientation = false` leaves each single sphere's orientation as it was
+/// placed and changes no bit of any motion (a centred sphere with equal moments spins as
+/// omega = L / I whatever its orientation, paper Eq. 2), nor the orientation of a clump.
+#[test]
+fn spheres_left_unturned_move_to_the_same_bits() {
+    let text = format!("{COLUMN_COLLAPSE}\n[detection]\nrenumber_interval = 0.0\n");
+    let turned = parse_str(&text, "<test>").unwrap();
+    let mut unturned = turned.clone();
+    unturned.simulation.sphere_orientation = false;
+    let after = |s| {
+        let mut sim = Simulation::new(s);
+        let placed = sim.bodies.orientation.clone();
+        for _ in 0..15_000 {
+            sim.advance().expect("stable");
+        }
+        (sim, placed)
+    };
+    let ((a, placed), (b, placed_b)) = (after(&turned), after(&unturned));
+    assert_eq!(placed, placed_b);
+    let (x, y) = (&a.bodies, &b.bodies);
+    assert_eq!(x.position, y.position, "positions differ");
+    assert_eq!(x.velocity, y.velocity, "velocities differ");
+    assert_eq!(
+        x.angular_momentum, y.angular_momentum,
+        "angular momenta differ"
+    );
+    assert_eq!(
+        x.angular_velocity, y.angular_velocity,
+        "angular velocities differ"
+    );
+    let mut spheres_per_body = vec![0; x.len()];
+    a.spheres
+        .body
+        .iter()
+        .for_each(|&i| spheres_per_body[i as usize] += 1);
+    let (mut spheres, mut turned_spheres) = (0, 0);
+    for (i, &n) in spheres_per_body.iter().enumerate() {
+        if n == 1 {
+            spheres += 1;
+            assert_eq!(y.orientation[i], placed[i], "sphere {i} turned");
+            turned_spheres += usize::from(x.orientation[i].angle_to(&placed[i]) > 1e-3);
+        } else {
+            assert_eq!(
+                x.orientation[i], y.orientation[i],
+                "clump {i} turned otherwise"
+            );
+        }
+    }
+    assert!(
+        spheres > 50 && spheres < x.len(),
+        "{spheres} spheres of {}",
+        x.len()
+    );
+    assert!(
+        turned_spheres > spheres / 10,
+        "only {turned_spheres} of {spheres} spheres turned with their orientation followed"
     );
 }

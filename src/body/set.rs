@@ -1,6 +1,7 @@
 //! Rigid-body state of every body, as flat arrays (structure of arrays).
 
 use super::permutation::gathered;
+use super::SphereSet;
 use crate::dynamics::Rotor;
 use crate::math::{Quat, Vec3};
 use crate::parallel;
@@ -89,6 +90,21 @@ impl BodySet {
         self.force.push(Vec3::zeros());
         self.torque.push(Vec3::zeros());
         self.frozen.push(false);
+    }
+
+    /// Leaves the orientation of every body whose spheres all sit at its centre of mass (a
+    /// single sphere) as it was placed, from the next step on
+    /// ([`Rotor::without_sphere_orientation`]; `simulation.sphere_orientation = false`).
+    pub fn keep_sphere_orientations(&mut self, spheres: &SphereSet) {
+        let mut centred = vec![true; self.len()];
+        for (&b, offset) in spheres.body.iter().zip(&spheres.offset) {
+            centred[b as usize] &= *offset == Vec3::zeros();
+        }
+        for (rotor, centred) in self.rotor.iter_mut().zip(centred) {
+            if centred {
+                *rotor = rotor.without_sphere_orientation();
+            }
+        }
     }
 
     /// Kinetic energy, J (paper Eq. 9, with the full inertia tensor: 0.5 m v^2 +

@@ -8,8 +8,9 @@ use std::path::{Path, PathBuf};
 /// The first bytes of a checkpoint file (format version 2: the state keeps the
 /// simulation's numbering of the bodies; 3: the bodies keep their inverse mass and rotation
 /// constants; 4: the energy ledger's losses no longer carry the elastic energy, which is
-/// computed when sampled).
-const MAGIC: &[u8; 8] = b"SFCKPT04";
+/// computed when sampled; 5: a body's rotation constants say whether its orientation turns,
+/// `simulation.sphere_orientation`).
+const MAGIC: &[u8; 8] = b"SFCKPT05";
 
 /// The two slots of a run's folder, written in turn.
 pub const SLOTS: [&str; 2] = ["checkpoint-a.bin", "checkpoint-b.bin"];

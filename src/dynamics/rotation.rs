@@ -10,7 +10,11 @@ use crate::math::{Quat, Vec3};
 pub struct Rotor {
     /// The principal axis of symmetry (0, 1, 2 of the principal frame): the one whose moment
     /// differs from the other two; `None` when the three are equal (to 1e-12), as for a sphere.
-    axis: Option<usize>,
+    axis: Option<u8>,
+    /// False for a sphere whose orientation is left as it was placed
+    /// (`simulation.sphere_orientation = false`): its angular velocity is followed, its
+    /// orientation is not.
+    turns: bool,
     /// 1 / I_p, the inverse of the transverse moment, 1/(kg m^2).
     inverse_transverse: f64,
     /// 1 / I_a - 1 / I_p, with I_a the moment about the symmetry axis, 1/(kg m^2).
@@ -32,9 +36,20 @@ impl Rotor {
         let transverse = 0.5 * (inertia.sum() - axial);
         let symmetric = (axial - transverse).abs() <= 1e-12 * axial;
         Self {
-            axis: (!symmetric).then_some(odd),
+            axis: (!symmetric).then_some(odd as u8),
+            turns: true,
             inverse_transverse: transverse.recip(),
             spin_rate: 1.0 / axial - 1.0 / transverse,
+        }
+    }
+
+    /// This rotor, leaving the orientation as it is when the body is a sphere (equal
+    /// moments), whose orientation changes neither its angular velocity nor its energy; a
+    /// top's is unchanged.
+    pub fn without_sphere_orientation(self) -> Self {
+        Self {
+            turns: self.turns && self.axis.is_some(),
+            ..self
         }
     }
 
@@ -47,10 +62,14 @@ impl Rotor {
     /// constant: the body turns about L at the rate |L| / I_p while spinning about its own
     /// axis at (1 / I_a - 1 / I_p) (L . e), so R(t + dt) = exp(dt L / I_p) R(t) exp(dt spin
     /// e_body). Energy and angular momentum are kept to rounding. A sphere (I_a = I_p) only
-    /// turns about L.
+    /// turns about L, or not at all without its orientation
+    /// ([`Rotor::without_sphere_orientation`]).
     #[inline]
     pub fn turn(&self, orientation: &mut Quat, momentum: &Vec3, dt: f64) -> Vec3 {
         let precession = momentum * self.inverse_transverse;
+        if !self.turns {
+            return precession;
+        }
         if precession != Vec3::zeros() {
             *orientation = turn(&(precession * dt)) * *orientation;
         }
@@ -59,7 +78,7 @@ impl Rotor {
             return precession;
         };
         let mut e = Vec3::zeros();
-        e[axis] = 1.0;
+        e[usize::from(axis)] = 1.0;
         // L . e is a constant of the motion: the turn about L above leaves it unchanged.
         let spin = self.spin_rate * momentum.dot(&(*orientation * e));
         *orientation *= turn(&(e * (spin * dt)));
@@ -100,6 +119,21 @@ mod tests {
         assert_eq!(rod.inverse_transverse, 0.5);
         assert_eq!(rod.spin_rate, 0.5);
         assert_eq!(Rotor::new(&Vec3::repeat(0.4)).axis, None);
+    }
+
+    #[test]
+    fn a_sphere_without_orientation_keeps_it_and_a_top_turns_anyway() {
+        let ball = Rotor::new(&Vec3::repeat(0.5)).without_sphere_orientation();
+        let start = Quat::from_scaled_axis(Vec3::new(0.1, 0.2, 0.3));
+        let mut q = start;
+        let omega = ball.turn(&mut q, &Vec3::new(0.0, 0.0, 0.5), 0.1);
+        assert_eq!(omega, Vec3::new(0.0, 0.0, 1.0));
+        assert_eq!(q, start);
+        let rod = Rotor::new(&Vec3::new(2.0, 1.0, 2.0));
+        assert_eq!(rod.without_sphere_orientation(), rod);
+        let mut q = start;
+        rod.turn(&mut q, &Vec3::new(0.0, 0.0, 0.5), 0.1);
+        assert!(q.angle_to(&start) > 0.02);
     }
 
     #[test]

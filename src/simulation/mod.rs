@@ -120,7 +120,7 @@ impl Simulation {
     ) -> Self {
         let materials = MaterialTable::from_scenario(scenario);
         let skin = SkinTracker::new(scenario.detection.skin);
-        let (rapier, (bodies, spheres), search) = match scenario.simulation.engine {
+        let (rapier, (mut bodies, spheres), search) = match scenario.simulation.engine {
             EngineKind::Rapier => {
                 let model = RapierModel::build(&templates, &walls);
                 let state = model.flat_state(&templates);
@@ -132,6 +132,9 @@ impl Simulation {
                 Search::Grid(GridSearch::default()),
             ),
         };
+        if !scenario.simulation.sphere_orientation {
+            bodies.keep_sphere_orientations(&spheres);
+        }
         let walls: Vec<Wall> = walls
             .iter()
             .map(|w| Wall::from_spec(w, &materials))
