@@ -11,7 +11,7 @@ mod template;
 
 pub use clump::ClumpGeometry;
 pub use set::BodySet;
-pub use sphere_set::SphereSet;
+pub use sphere_set::{Placer, SphereSet};
 pub use template::BodyTemplate;
 
 /// Index of a body in the [`BodySet`].

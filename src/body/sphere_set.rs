@@ -3,7 +3,7 @@
 use super::permutation::gathered;
 use super::{BodyIndex, BodySet};
 use crate::material::MaterialId;
-use crate::math::Vec3;
+use crate::math::{Quat, Vec3};
 use crate::parallel::piece;
 use rayon::prelude::*;
 
@@ -59,33 +59,94 @@ impl SphereSet {
 
     /// Places every sphere from its body's pose, and returns how far the farthest sphere
     /// now lies from its place in `reference` (the spheres' positions at some earlier
-    /// step), squared, m^2; infinite when `reference` does not hold every sphere.
+    /// step), squared, m^2; infinite when `reference` does not hold every sphere. The
+    /// bodies are cut as the integration cuts them ([`SphereSet::placing`]).
     pub fn update_positions(&mut self, bodies: &BodySet, reference: &[Vec3]) -> f64 {
-        let (body, offset) = (&self.body, &self.offset);
-        let reference = (reference.len() == self.len()).then_some(reference);
-        let span = piece(self.position.len());
-        let farthest = self
-            .position
-            .par_chunks_mut(span)
+        let span = piece(bodies.len());
+        let (placer, parts) = self.placing(bodies.len(), span, reference);
+        let farthest = parts
+            .into_par_iter()
             .enumerate()
-            .map(|(c, positions)| {
-                let mut farthest = 0.0f64;
-                for (j, p) in positions.iter_mut().enumerate() {
-                    let k = c * span + j;
-                    let b = body[k] as usize;
-                    *p = if offset[k] == Vec3::zeros() {
-                        bodies.position[b]
-                    } else {
-                        bodies.position[b] + bodies.orientation[b] * offset[k]
-                    };
-                    if let Some(x0) = reference {
-                        farthest = farthest.max((*p - x0[k]).norm_squared());
-                    }
-                }
-                farthest
+            .map(|(c, part)| {
+                let poses = (
+                    &bodies.position[c * span..],
+                    &bodies.orientation[c * span..],
+                );
+                placer.place(part, c * span, poses)
             })
             .reduce(|| 0.0, f64::max);
-        if reference.is_some() {
+        placer.farthest(farthest)
+    }
+
+    /// The spheres of `bodies` bodies cut in consecutive pieces of `span` bodies: what
+    /// places them, and each piece's sphere positions with the index of its first sphere.
+    /// A body's spheres follow each other in body order, so a piece's are consecutive.
+    pub fn placing<'a>(
+        &'a mut self,
+        bodies: usize,
+        span: usize,
+        reference: &'a [Vec3],
+    ) -> (Placer<'a>, Vec<(&'a mut [Vec3], usize)>) {
+        let body = &self.body;
+        let pieces = bodies.div_ceil(span);
+        let mut parts = Vec::with_capacity(pieces);
+        let mut rest = &mut self.position[..];
+        let mut first = 0;
+        for c in 1..=pieces {
+            let end = body.partition_point(|&b| (b as usize) < c * span);
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - first);
+            parts.push((head, first));
+            (rest, first) = (tail, end);
+        }
+        let placer = Placer {
+            body,
+            offset: &self.offset,
+            reference: (reference.len() == body.len()).then_some(reference),
+        };
+        (placer, parts)
+    }
+}
+
+/// Places spheres at their bodies' poses, measuring how far each went from its place in a
+/// reference ([`SphereSet::update_positions`]).
+pub struct Placer<'a> {
+    body: &'a [BodyIndex],
+    offset: &'a [Vec3],
+    reference: Option<&'a [Vec3]>,
+}
+
+impl Placer<'_> {
+    /// Places the spheres `(positions, first)` (those of a piece, from sphere `first` on)
+    /// from the poses (centre of mass, m, and orientation) of the bodies from `first_body`
+    /// on, and returns how far the farthest of them lies from its reference place, squared,
+    /// m^2 (0 without a reference).
+    #[inline]
+    pub fn place(
+        &self,
+        (positions, first): (&mut [Vec3], usize),
+        first_body: usize,
+        (centre, orientation): (&[Vec3], &[Quat]),
+    ) -> f64 {
+        let mut farthest = 0.0f64;
+        for (j, p) in positions.iter_mut().enumerate() {
+            let k = first + j;
+            let b = self.body[k] as usize - first_body;
+            *p = if self.offset[k] == Vec3::zeros() {
+                centre[b]
+            } else {
+                centre[b] + orientation[b] * self.offset[k]
+            };
+            if let Some(x0) = self.reference {
+                farthest = farthest.max((*p - x0[k]).norm_squared());
+            }
+        }
+        farthest
+    }
+
+    /// The farthest squared move of the pieces, `farthest` (m^2), or infinite when there
+    /// was no reference to measure it from.
+    pub fn farthest(&self, farthest: f64) -> f64 {
+        if self.reference.is_some() {
             farthest
         } else {
             f64::INFINITY

@@ -54,6 +54,13 @@ impl SkinTracker {
         &self.reference
     }
 
+    /// How far, squared (m^2), the farthest sphere lies from its place at the last rebuild,
+    /// as last told ([`SkinTracker::moved`]).
+    #[cfg(test)]
+    pub(crate) fn farthest(&self) -> Option<f64> {
+        self.farthest
+    }
+
     /// Takes note of how far, squared (m^2), the farthest sphere now lies from its place at
     /// the last rebuild ([`SphereSet::update_positions`] measures it as it places them).
     pub fn moved(&mut self, farthest: f64) {

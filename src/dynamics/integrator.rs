@@ -1,7 +1,7 @@
 //! First-order symplectic Euler, as ESyS-Particle (REFERENCE.md section 1): the velocity is
 //! kicked by the force of this step, then the position drifts with the new velocity.
 
-use crate::body::BodySet;
+use crate::body::{BodySet, SphereSet};
 use crate::geometry::Domain;
 use crate::math::Vec3;
 use crate::parallel::piece;
@@ -26,6 +26,9 @@ pub struct Verdict {
     pub bad: Option<(usize, f64)>,
     /// True when the new centre of a moving body lies outside the domain.
     pub outside: bool,
+    /// How far the farthest sphere now lies from its reference place, squared, m^2
+    /// ([`SphereSet::update_positions`]).
+    pub farthest: f64,
 }
 
 /// Advances every body by `dt` s under its accumulated force and torque and `gravity`
@@ -35,9 +38,11 @@ pub struct Verdict {
 /// the centre of mass at `x` (N m) of a body whose load the force pass left to be summed here
 /// (`None` for the others): it is written into the body's force and torque first, on the
 /// thread that integrates the body. The new state is checked against `limits` in the same
-/// pass ([`Verdict`]).
+/// pass ([`Verdict`]), and each piece of bodies places its spheres as soon as it has moved
+/// them, measuring their moves from `reference` as [`SphereSet::update_positions`] does.
 pub fn integrate(
     bodies: &mut BodySet,
+    (spheres, reference): (&mut SphereSet, &[Vec3]),
     gravity: &Vec3,
     limits: Limits,
     dt: f64,
@@ -57,7 +62,8 @@ pub fn integrate(
         ..
     } = bodies;
     let span = piece(position.len());
-    (
+    let (placer, placed) = spheres.placing(position.len(), span, reference);
+    let verdict = (
         position.par_chunks_mut(span),
         velocity.par_chunks_mut(span),
         orientation.par_chunks_mut(span),
@@ -65,10 +71,11 @@ pub fn integrate(
         angular_velocity.par_chunks_mut(span),
         force.par_chunks_mut(span),
         torque.par_chunks_mut(span),
+        placed,
     )
         .into_par_iter()
         .enumerate()
-        .map(|(c, (x, v, q, l, w, f, t))| {
+        .map(|(c, (x, v, q, l, w, f, t, placed))| {
             let mut verdict = Verdict::default();
             for j in 0..x.len() {
                 let i = c * span + j;
@@ -92,10 +99,16 @@ pub fn integrate(
                     }
                 }
             }
+            verdict.farthest = placer.place(placed, c * span, (x, q));
             verdict
         })
         .reduce(Verdict::default, |a, b| Verdict {
             bad: a.bad.or(b.bad),
             outside: a.outside | b.outside,
-        })
+            farthest: a.farthest.max(b.farthest),
+        });
+    Verdict {
+        farthest: placer.farthest(verdict.farthest),
+        ..verdict
+    }
 }

@@ -82,14 +82,16 @@ impl Simulation {
             max_speed: self.max_speed,
             domain: &self.domain,
         };
-        let verdict = integrate(&mut self.bodies, &self.gravity, limits, self.dt, |b, x| {
-            shared.as_ref()?.of(b, x)
-        });
+        let verdict = integrate(
+            &mut self.bodies,
+            (&mut self.spheres, self.detector.tracker.reference()),
+            &self.gravity,
+            limits,
+            self.dt,
+            |b, x| shared.as_ref()?.of(b, x),
+        );
         self.may_be_outside = verdict.outside;
-        let moved = self
-            .spheres
-            .update_positions(&self.bodies, self.detector.tracker.reference());
-        self.detector.tracker.moved(moved);
+        self.detector.tracker.moved(verdict.farthest);
         StageTimes::lap(&mut self.times.integrate, start);
         self.evaluated = None;
         self.step += 1;
@@ -268,6 +270,41 @@ mod tests {
     use crate::math::Vec3;
     use crate::scenario::{parse_str, COLUMN_COLLAPSE};
     use crate::simulation::Simulation;
+
+    /// The integration places each piece's spheres in its own pass: on two threads, after
+    /// a collapse of spheres and clumps, every sphere sits where its body's pose puts it,
+    /// and the skin tracker was told the same farthest move as placing them afresh gives.
+    #[test]
+    fn spheres_placed_by_the_integration_sit_on_their_bodies() {
+        let s = parse_str(COLUMN_COLLAPSE, "<test>").unwrap();
+        crate::parallel::with_threads(2, || {
+            let mut sim = Simulation::new(&s);
+            for _ in 0..2000 {
+                sim.advance().unwrap();
+            }
+            let clumps = sim.spheres.offset.iter().filter(|o| o.norm() > 0.0).count();
+            let turned = sim
+                .bodies
+                .orientation
+                .iter()
+                .filter(|q| q.angle() > 0.1)
+                .count();
+            assert!(
+                clumps > 100 && turned > 100,
+                "{clumps} clump spheres, {turned} bodies turned"
+            );
+            let mut placed = sim.spheres.clone();
+            let reference = sim.detector.tracker.reference();
+            let farthest = placed.update_positions(&sim.bodies, reference);
+            let off = (placed.position.iter().zip(&sim.spheres.position))
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(off, 0, "{off} spheres are not where their bodies put them");
+            assert!(farthest.is_finite() && farthest > 0.0, "{farthest}");
+            assert_eq!(Some(farthest), sim.detector.tracker.farthest());
+        })
+        .unwrap();
+    }
 
     #[test]
     fn a_body_restored_outside_the_domain_is_caught() {
