@@ -50,6 +50,21 @@ pub fn add_in_order<T: Default + AddAssign>(parts: impl IntoIterator<Item = T>) 
     total
 }
 
+/// Cuts `items` into the consecutive `ranges` (which start at 0 and cover it), one mutable
+/// part per range, so that each piece of a parallel pass owns its own.
+pub fn cut<T>(
+    mut items: &mut [T],
+    ranges: impl Iterator<Item = std::ops::Range<usize>>,
+) -> Vec<&mut [T]> {
+    let mut parts = Vec::new();
+    for r in ranges {
+        let (head, tail) = std::mem::take(&mut items).split_at_mut(r.len());
+        parts.push(head);
+        items = tail;
+    }
+    parts
+}
+
 /// Runs `f` inside a pool of `threads` threads (0: one per core), so that the parallel
 /// stages of the step run on the pool's own threads without a hand-over per call.
 pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> Result<T, String> {

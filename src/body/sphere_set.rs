@@ -4,8 +4,9 @@ use super::permutation::gathered;
 use super::{BodyIndex, BodySet};
 use crate::material::MaterialId;
 use crate::math::{Quat, Vec3};
-use crate::parallel::piece;
+use crate::parallel::{cut, piece};
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// Every sphere of every body, as flat arrays. A body's spheres are contiguous.
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
@@ -88,16 +89,14 @@ impl SphereSet {
         reference: &'a [Vec3],
     ) -> (Placer<'a>, Vec<(&'a mut [Vec3], usize)>) {
         let body = &self.body;
-        let pieces = bodies.div_ceil(span);
-        let mut parts = Vec::with_capacity(pieces);
-        let mut rest = &mut self.position[..];
-        let mut first = 0;
-        for c in 1..=pieces {
-            let end = body.partition_point(|&b| (b as usize) < c * span);
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - first);
-            parts.push((head, first));
-            (rest, first) = (tail, end);
-        }
+        let first = |b: usize| body.partition_point(|&of| (of as usize) < b);
+        let ranges: Vec<Range<usize>> = (0..bodies.div_ceil(span))
+            .map(|c| first(c * span)..first((c + 1) * span))
+            .collect();
+        let parts = cut(&mut self.position, ranges.iter().cloned())
+            .into_iter()
+            .zip(ranges.iter().map(|r| r.start))
+            .collect();
         let placer = Placer {
             body,
             offset: &self.offset,

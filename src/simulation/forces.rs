@@ -21,7 +21,7 @@ use crate::contact::ContactList;
 use crate::energy::StepEnergy;
 use crate::geometry::Wall;
 use crate::math::Vec3;
-use crate::parallel::{self, add_in_order, CHUNK};
+use crate::parallel::{self, add_in_order, cut, CHUNK};
 use rayon::prelude::*;
 use std::ops::Range;
 use std::time::Instant;
@@ -365,17 +365,6 @@ fn parts<'a>(
         .zip(ranges.iter().cloned())
         .map(|((h, o), r)| (h, o, r))
         .collect()
-}
-
-/// Cuts `items` into the consecutive `ranges` (which start at 0 and cover it).
-fn cut<T>(mut items: &mut [T], ranges: impl Iterator<Item = Range<usize>>) -> Vec<&mut [T]> {
-    let mut parts = Vec::new();
-    for r in ranges {
-        let (head, tail) = std::mem::take(&mut items).split_at_mut(r.len());
-        parts.push(head);
-        items = tail;
-    }
-    parts
 }
 
 /// The elastic energy stored in every contact at the current state, J (paper Eq. 10,

@@ -282,17 +282,12 @@ mod tests {
             for _ in 0..2000 {
                 sim.advance().unwrap();
             }
-            let clumps = sim.spheres.offset.iter().filter(|o| o.norm() > 0.0).count();
-            let turned = sim
-                .bodies
-                .orientation
-                .iter()
-                .filter(|q| q.angle() > 0.1)
+            let (spheres, bodies) = (&sim.spheres, &sim.bodies);
+            let turned = (0..spheres.len())
+                .filter(|&k| spheres.offset[k].norm() > 0.0)
+                .filter(|&k| bodies.orientation[spheres.body[k] as usize].angle() > 0.1)
                 .count();
-            assert!(
-                clumps > 100 && turned > 100,
-                "{clumps} clump spheres, {turned} bodies turned"
-            );
+            assert!(turned > 100, "{turned} spheres of clumps turned by 0.1 rad");
             let mut placed = sim.spheres.clone();
             let reference = sim.detector.tracker.reference();
             let farthest = placed.update_positions(&sim.bodies, reference);
