@@ -34,10 +34,12 @@ pub struct Verdict {
 /// Advances every body by `dt` s under its accumulated force and torque and `gravity`
 /// (m/s^2): v += (F / m + g) dt, x += v dt (paper Eq. 1); L += M dt, then the orientation
 /// turns by the torque-free motion of the full inertia tensor over dt (paper Eq. 2).
-/// Frozen bodies stay where they are. `shared(i, x)` gives the force (N) and the torque about
-/// the centre of mass at `x` (N m) of a body whose load the force pass left to be summed here
-/// (`None` for the others): it is written into the body's force and torque first, on the
-/// thread that integrates the body. The new state is checked against `limits` in the same
+/// Frozen bodies stay where they are. `shared` lists the bodies whose load the force pass
+/// left to be summed here (ascending), and `load(i, x)` gives the force (N) and the torque
+/// about the centre of mass at `x` (N m) of such a body: each piece of bodies writes those of
+/// its own into their force and torque first, on the thread that integrates them, visiting
+/// no other body (asking every body cost a call per body, a quarter of a two-thread
+/// integration). The new state is checked against `limits` in the same
 /// pass ([`Verdict`]), and each piece of bodies places its spheres as soon as it has moved
 /// them, measuring their moves from `reference` as [`SphereSet::update_positions`] does.
 pub fn integrate(
@@ -46,7 +48,7 @@ pub fn integrate(
     gravity: &Vec3,
     limits: Limits,
     dt: f64,
-    shared: impl Fn(usize, &Vec3) -> Option<(Vec3, Vec3)> + Sync,
+    (shared, load): (&[usize], impl Fn(usize, &Vec3) -> (Vec3, Vec3) + Sync),
 ) -> Verdict {
     let BodySet {
         position,
@@ -77,11 +79,14 @@ pub fn integrate(
         .enumerate()
         .map(|(c, (x, v, q, l, w, f, t, placed))| {
             let mut verdict = Verdict::default();
+            let first = c * span;
+            let own = shared.partition_point(|&b| b < first)
+                ..shared.partition_point(|&b| b < first + x.len());
+            for &i in &shared[own] {
+                (f[i - first], t[i - first]) = load(i, &x[i - first]);
+            }
             for j in 0..x.len() {
-                let i = c * span + j;
-                if let Some((force, torque)) = shared(i, &x[j]) {
-                    (f[j], t[j]) = (force, torque);
-                }
+                let i = first + j;
                 if frozen[i] {
                     continue;
                 }
@@ -99,7 +104,7 @@ pub fn integrate(
                     }
                 }
             }
-            verdict.farthest = placer.place(placed, c * span, (x, q));
+            verdict.farthest = placer.place(placed, first, (x, q));
             verdict
         })
         .reduce(Verdict::default, |a, b| Verdict {

@@ -407,11 +407,12 @@ pub(super) fn wall_loads(sim: &Simulation, walls: &[usize]) -> Vec<Vec3> {
 /// The loads of the bodies shared between the pieces of the last force pass, which no piece
 /// could add alone (the partition's module says which): each is the sum of its pairs' stored
 /// forces, sphere pairs then wall pairs, each in pair order, as a body that is not shared
-/// adds them. The integration sums them in its own pass over the bodies, on every thread
-/// ([`crate::dynamics::integrate`]); whatever reads the bodies' forces before it (an energy
-/// sample, a body frozen outside the domain) has them summed first ([`complete_shared`]).
+/// adds them. The integration sums them in its own pass over the bodies, each piece of
+/// bodies visiting only its shared ones ([`crate::dynamics::integrate`]); whatever reads the
+/// bodies' forces before it (an energy sample, a body frozen outside the domain) has them
+/// summed first ([`complete_shared`]).
 pub(super) struct SharedLoads<'a> {
-    shared: &'a [bool],
+    bodies: &'a [usize],
     incidence: &'a Incidence,
     pairs: &'a [PairForce],
     walls: &'a [PairForce],
@@ -419,28 +420,30 @@ pub(super) struct SharedLoads<'a> {
 
 impl<'a> SharedLoads<'a> {
     /// The shared bodies of `partition`, with the contacts acting on each
-    /// ([`Partition::incidence`]) and the stored forces of the two lists; `None` when no body
-    /// is shared (one thread).
+    /// ([`Partition::incidence`]) and the stored forces of the two lists (none shared on one
+    /// thread).
     pub(super) fn new(
         partition: &'a Partition,
         pairs: &'a [PairForce],
         walls: &'a [PairForce],
-    ) -> Option<Self> {
-        Some(Self {
-            shared: partition.shared()?,
+    ) -> Self {
+        Self {
+            bodies: partition.shared_bodies(),
             incidence: partition.incidence(),
             pairs,
             walls,
-        })
+        }
     }
 
-    /// The force (N) on body `b` and its torque about the body's centre of mass at
-    /// `centre` (N m), when `b` is shared; `None` when its own piece added them.
+    /// The shared bodies, ascending.
+    pub(super) fn bodies(&self) -> &'a [usize] {
+        self.bodies
+    }
+
+    /// The force (N) on shared body `b` and its torque about the body's centre of mass at
+    /// `centre` (N m).
     #[inline]
-    pub(super) fn of(&self, b: usize, centre: &Vec3) -> Option<(Vec3, Vec3)> {
-        if !self.shared[b] {
-            return None;
-        }
+    pub(super) fn of(&self, b: usize, centre: &Vec3) -> (Vec3, Vec3) {
         let (mut force, mut torque) = (Vec3::zeros(), Vec3::zeros());
         for i in self.incidence.of(b) {
             let p = if i.wall {
@@ -452,7 +455,7 @@ impl<'a> SharedLoads<'a> {
             force += f;
             torque += (p.point - centre).cross(&f);
         }
-        Some((force, torque))
+        (force, torque)
     }
 }
 
@@ -460,15 +463,10 @@ impl<'a> SharedLoads<'a> {
 /// now ([`SharedLoads`]); the integration sums them again to the same bits, and on one
 /// thread nothing is shared.
 pub(super) fn complete_shared(sim: &mut Simulation) {
-    let Some(loads) = SharedLoads::new(&sim.partition, &sim.pair_forces, &sim.wall_forces) else {
-        return;
-    };
+    let loads = SharedLoads::new(&sim.partition, &sim.pair_forces, &sim.wall_forces);
     let bodies = &mut sim.bodies;
-    for &b in sim.partition.shared_bodies() {
-        if let Some((force, torque)) = loads.of(b, &bodies.position[b]) {
-            bodies.force[b] = force;
-            bodies.torque[b] = torque;
-        }
+    for &b in loads.bodies() {
+        (bodies.force[b], bodies.torque[b]) = loads.of(b, &bodies.position[b]);
     }
 }
 

@@ -88,7 +88,7 @@ impl Simulation {
             &self.gravity,
             limits,
             self.dt,
-            |b, x| shared.as_ref()?.of(b, x),
+            (shared.bodies(), |b, x| shared.of(b, x)),
         );
         self.may_be_outside = verdict.outside;
         self.detector.tracker.moved(verdict.farthest);
