@@ -8,7 +8,7 @@ use crate::common;
 
 use common::summary_without_wall_clock;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output};
+use std::process::{Child, Command, Output, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
@@ -185,7 +185,10 @@ fn assert_no_frame_lost(dir: &Path, log: &str) {
 fn sigterm_stops_with_a_checkpoint_and_the_outputs_so_far() {
     let full = reference();
     let part = folder("sigterm");
-    let mut child = run_into(&part, &[]).spawn().unwrap();
+    let mut child = run_into(&part, &["--profile"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
     stop_when(&mut child, &part.join("checkpoint-a.bin"), |c| {
         let pid = c.id().to_string();
         assert!(Command::new("kill")
@@ -194,8 +197,17 @@ fn sigterm_stops_with_a_checkpoint_and_the_outputs_so_far() {
             .unwrap()
             .success());
     });
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(128 + 15), "exit code 128 + SIGTERM");
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(128 + 15), "exit code 128 + SIGTERM");
+    // Regression: the full-width paper case stopped by SIGTERM after 1 h 54 min printed no
+    // `--profile`, the failure returning before the print; the stopped run reports its stages.
+    let log = String::from_utf8_lossy(&out.stderr);
+    let forces = log
+        .lines()
+        .skip_while(|l| *l != "stage times:")
+        .find_map(|l| l.trim().strip_prefix("forces"))
+        .and_then(|rest| rest.split_whitespace().next()?.parse::<f64>().ok());
+    assert!(forces.is_some_and(|s| s > 0.0), "no stage times: {log}");
     let stopped = summary_without_wall_clock(&part);
     let reason = stopped["stop_reason"].as_str().unwrap();
     assert!(reason.starts_with("interrupted by signal 15"), "{reason}");

@@ -18,6 +18,29 @@ fn temp(name: &str) -> crate::common::Scratch {
     crate::common::scratch(&format!("cli-{name}"))
 }
 
+/// The revision of the tree as the build script reads it: HEAD, `-dirty` when the binary's
+/// sources (`SLITFLOW_REVISION_SOURCES`) differ from it, `unknown` outside a git checkout.
+fn tree_revision() -> String {
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+    };
+    let Some(head) = git(&["rev-parse", "HEAD"]) else {
+        return "unknown".into();
+    };
+    let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+    status.extend(env!("SLITFLOW_REVISION_SOURCES").split(' '));
+    match git(&status) {
+        Some(s) if !s.is_empty() => format!("{head}-dirty"),
+        _ => head,
+    }
+}
+
 /// The default scenario shortened to `duration` s, written to a file in `dir`.
 fn short_scenario(dir: &Path, duration: &str) -> String {
     let text = slitflow::scenario::COLUMN_COLLAPSE
@@ -61,6 +84,10 @@ fn run_writes_a_summary_with_provenance_and_energy() {
     }
     let p = &summary["provenance"];
     assert_eq!(p["slitflow_version"], env!("CARGO_PKG_VERSION"));
+    // Regression: a binary built after an edit that git's index had not seen was stamped
+    // clean, and one built after that edit was undone stayed `-dirty`: the build script
+    // reran only when the index or HEAD moved.
+    assert_eq!(p["git_revision"], tree_revision());
     assert_eq!(p["seed"], 7);
     assert_eq!(p["scenario"]["simulation"]["duration"], 0.02);
     assert_eq!(

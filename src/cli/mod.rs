@@ -369,6 +369,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                 base_dir: base,
                 resume: checkpoint,
                 stop: Some(resume::stop_on_signals()?),
+                profile,
             };
             let outcome = run::run(&s, &source, &options)?;
             let m = &outcome.summary;
@@ -431,9 +432,6 @@ fn execute(command: Command) -> Result<bool, Error> {
                     100.0 * c.stragglers_mass_fraction
                 );
             }
-            if profile {
-                say!("stage times:\n{}", outcome.simulation.times);
-            }
             sayln!(
                 "wrote {}/summary.json, energy.csv, bodies.csv{}{}",
                 out.display(),
@@ -477,6 +475,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                 base_dir: base,
                 resume: resume::checkpoint_for(&s, &checkpoints, restart)?,
                 stop: Some(resume::stop_on_signals()?),
+                profile: false,
             };
             let tank = run::settle(&s, &source, &options)?;
             tank.write(&target)?;

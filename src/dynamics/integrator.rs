@@ -38,10 +38,9 @@ pub struct Verdict {
 /// left to be summed here (ascending), and `load(i, x)` gives the force (N) and the torque
 /// about the centre of mass at `x` (N m) of such a body: each piece of bodies writes those of
 /// its own into their force and torque first, on the thread that integrates them, visiting
-/// no other body (asking every body cost a call per body, a quarter of a two-thread
-/// integration). The new state is checked against `limits` in the same
-/// pass ([`Verdict`]), and each piece of bodies places its spheres as soon as it has moved
-/// them, measuring their moves from `reference` as [`SphereSet::update_positions`] does.
+/// no other body. The new state is checked against `limits` in the same pass ([`Verdict`]),
+/// and each piece of bodies places its spheres as soon as it has moved them, measuring
+/// their moves from `reference` as [`SphereSet::update_positions`] does.
 pub fn integrate(
     bodies: &mut BodySet,
     (spheres, reference): (&mut SphereSet, &[Vec3]),

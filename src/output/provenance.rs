@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 pub struct Provenance {
     /// slitflow version.
     pub slitflow_version: String,
-    /// Git revision of the source the binary was built from (`-dirty` with local changes).
+    /// Git revision of the source the binary was built from (`-dirty` when the files it is
+    /// built from differ from it: `SOURCES` of `build.rs`).
     pub git_revision: String,
     /// The scenario file, or the name of the embedded scenario.
     pub scenario_source: String,

@@ -47,6 +47,9 @@ pub struct RunOptions {
     /// then writes a checkpoint and its outputs so far and fails with
     /// [`Error::Interrupted`].
     pub stop: Option<Arc<AtomicUsize>>,
+    /// Print the wall-clock time of each stage of the step in this process on standard
+    /// error when the time loop ends, however it ended (a signal, a guard or the end).
+    pub profile: bool,
 }
 
 /// A finished run.
@@ -300,6 +303,9 @@ impl Context<'_> {
         flume: Option<FlumeEnd>,
     ) -> Result<RunOutcome, Error> {
         let (scenario, options) = (self.scenario, self.options);
+        if options.profile {
+            eprint!("stage times:\n{}", sim.times);
+        }
         let bodies = sim.scenario_bodies().into_owned();
         let by_side = flume
             .as_ref()
