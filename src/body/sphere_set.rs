@@ -126,17 +126,22 @@ impl Placer<'_> {
         first_body: usize,
         (centre, orientation): (&[Vec3], &[Quat]),
     ) -> f64 {
+        // Cut to the piece first, and the place kept in a local, as in the integration's
+        // loop ([`crate::dynamics::integrate`]).
+        let own = first..first + positions.len();
+        let (body, offset) = (&self.body[own.clone()], &self.offset[own.clone()]);
+        let reference = self.reference.map(|x0| &x0[own]);
         let mut farthest = 0.0f64;
         for (j, p) in positions.iter_mut().enumerate() {
-            let k = first + j;
-            let b = self.body[k] as usize - first_body;
-            *p = if self.offset[k] == Vec3::zeros() {
+            let b = body[j] as usize - first_body;
+            let placed = if offset[j] == Vec3::zeros() {
                 centre[b]
             } else {
-                centre[b] + orientation[b] * self.offset[k]
+                centre[b] + orientation[b] * offset[j]
             };
-            if let Some(x0) = self.reference {
-                farthest = farthest.max((*p - x0[k]).norm_squared());
+            *p = placed;
+            if let Some(x0) = reference {
+                farthest = farthest.max((placed - x0[j]).norm_squared());
             }
         }
         farthest

@@ -84,22 +84,40 @@ pub fn integrate(
             for &i in &shared[own] {
                 (f[i - first], t[i - first]) = load(i, &x[i - first]);
             }
-            for j in 0..x.len() {
-                let i = first + j;
-                if frozen[i] {
+            // The piece's arrays are cut to one length first, so that the loop indexes them
+            // without bounds checks, and each new value is kept in a local before it is
+            // stored: read back from the arrays, which the compiler cannot tell apart, they
+            // were loaded again, and the loop took half as long again (README, "Benchmark").
+            let n = x.len();
+            let (v, q, l, w, f, t) = (
+                &mut v[..n],
+                &mut q[..n],
+                &mut l[..n],
+                &mut w[..n],
+                &f[..n],
+                &t[..n],
+            );
+            let (frozen, inverse_mass, rotor) = (
+                &frozen[first..first + n],
+                &inverse_mass[first..first + n],
+                &rotor[first..first + n],
+            );
+            for j in 0..n {
+                if frozen[j] {
                     continue;
                 }
-                v[j] += (f[j] * inverse_mass[i] + gravity) * dt;
-                x[j] += v[j] * dt;
-                l[j] += t[j] * dt;
-                w[j] = rotor[i].turn(&mut q[j], &l[j], dt);
-                verdict.outside |= !limits.domain.contains(&x[j]);
+                let vj = v[j] + (f[j] * inverse_mass[j] + gravity) * dt;
+                let xj = x[j] + vj * dt;
+                let lj = l[j] + t[j] * dt;
+                let wj = rotor[j].turn(&mut q[j], &lj, dt);
+                (v[j], x[j], l[j], w[j]) = (vj, xj, lj, wj);
+                verdict.outside |= !limits.domain.contains(&xj);
                 if verdict.bad.is_none() {
-                    let speed2 = v[j].norm_squared();
-                    if !(x[j].sum() + speed2 + w[j].sum()).is_finite() {
-                        verdict.bad = Some((i, f64::NAN));
+                    let speed2 = vj.norm_squared();
+                    if !(xj.sum() + speed2 + wj.sum()).is_finite() {
+                        verdict.bad = Some((first + j, f64::NAN));
                     } else if speed2 > limits.max_speed * limits.max_speed {
-                        verdict.bad = Some((i, speed2.sqrt()));
+                        verdict.bad = Some((first + j, speed2.sqrt()));
                     }
                 }
             }
