@@ -109,3 +109,35 @@ fn spheres_left_unturned_move_to_the_same_bits() {
         "only {turned_spheres} of {spheres} spheres turned with their orientation followed"
     );
 }
+
+/// What settling watches of a clump (`BodySet::centre_kinetic_energy`): nothing of a spin
+/// about its axis, which moves neither sphere's centre, and 0.5 m w^2 d^2 of a spin about a
+/// perpendicular axis, with each sphere's centre d = r (alpha - 1) = 0.005 m from the
+/// clump's (alpha = 2, R = 0.01 m).
+#[test]
+fn a_clump_spinning_about_its_axis_moves_no_sphere_centre() {
+    let centre = |w: &str| {
+        let s = single_body(&format!(
+            "radius = 0.01\nalpha = 2.0\naxis = [1.0, 0.0, 0.0]\nposition = [0.0, 0.0, 0.0]\n\
+             angular_velocity = {w}"
+        ));
+        let sim = Simulation::new(&s);
+        let b = &sim.bodies;
+        (
+            b.centre_kinetic_energy(&sim.spheres, &sim.gravity, sim.dt),
+            energy(b),
+            b.mass[0],
+        )
+    };
+    let (about_axis, spin, _) = centre("[30.0, 0.0, 0.0]");
+    assert!(
+        spin > 0.0 && about_axis < 1e-12 * spin,
+        "E_k,c {about_axis} J"
+    );
+    let (across, _, m) = centre("[0.0, 0.0, 30.0]");
+    let exact = 0.5 * m * (30.0f64 * 0.005).powi(2);
+    assert!(
+        rel(across, exact) < 1e-9,
+        "E_k,c {across} J, 0.5 m (w d)^2 = {exact} J"
+    );
+}

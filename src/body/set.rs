@@ -108,10 +108,8 @@ impl BodySet {
     }
 
     /// Kinetic energy, J (paper Eq. 9, with the full inertia tensor: 0.5 m v^2 +
-    /// 0.5 omega . I omega), at the instant of the positions. Symplectic Euler's velocities
-    /// lie half a step behind its positions (it is leapfrog), so the velocity used is
-    /// v + (F / m + g) dt / 2 and the angular momentum L + M dt / 2, with the force F and
-    /// torque M of this step and `gravity` g in m/s^2.
+    /// 0.5 omega . I omega), at the instant of the positions
+    /// (`momenta_at_positions`), with `gravity` g in m/s^2 and the step `dt` in s.
     /// A frozen body counts for nothing.
     pub fn kinetic_energy(&self, gravity: &Vec3, dt: f64) -> f64 {
         parallel::sum(self.len(), |i| {
@@ -126,12 +124,49 @@ impl BodySet {
     /// Kinetic energy of body `i`, J, as in [`BodySet::kinetic_energy`].
     #[inline]
     pub fn kinetic_energy_of(&self, i: usize, gravity: &Vec3, dt: f64) -> f64 {
-        let half = 0.5 * dt;
-        let v = self.velocity[i] + (self.force[i] / self.mass[i] + gravity) * half;
-        let l = self.angular_momentum[i] + self.torque[i] * half;
+        let (v, l) = self.momenta_at_positions(i, gravity, dt);
         let body = self.orientation[i].inverse() * l;
         0.5 * self.mass[i] * v.norm_squared()
             + 0.5 * body.component_div(&self.inertia[i]).dot(&body)
+    }
+
+    /// Kinetic energy of the motion of the spheres' centres, J: the sum over `spheres` of
+    /// 0.5 (m_b / n_b) |v_b + omega_b x (x_s - x_b)|^2, each sphere carrying an equal share of
+    /// the mass m_b of its body of n_b spheres, with the velocities of
+    /// [`BodySet::kinetic_energy`] (m/s, rad/s). It is zero exactly when no sphere's centre
+    /// moves, so a sphere spinning about its centre, or a two-sphere clump about its axis,
+    /// counts for nothing: slitflow's own measure of a still packing, watched when a tank
+    /// settles (the paper does not say how its tank was settled). A frozen body counts for
+    /// nothing.
+    pub fn centre_kinetic_energy(&self, spheres: &SphereSet, gravity: &Vec3, dt: f64) -> f64 {
+        let mut count = vec![0u32; self.len()];
+        for &b in &spheres.body {
+            count[b as usize] += 1;
+        }
+        parallel::sum(spheres.len(), |s| {
+            let b = spheres.body[s] as usize;
+            if self.frozen[b] {
+                return 0.0;
+            }
+            let (v, l) = self.momenta_at_positions(b, gravity, dt);
+            let w = self.orientation[b]
+                * (self.orientation[b].inverse() * l).component_div(&self.inertia[b]);
+            let u = v + w.cross(&(spheres.position[s] - self.position[b]));
+            0.5 * self.mass[b] / f64::from(count[b]) * u.norm_squared()
+        })
+    }
+
+    /// The velocity (m/s) and angular momentum (world frame, kg m^2/s) of body `i` at the
+    /// instant of the positions: symplectic Euler's lie half a step behind (it is leapfrog),
+    /// so they are v + (F / m + g) dt / 2 and L + M dt / 2, with the force F and torque M of
+    /// this step and `gravity` g in m/s^2.
+    #[inline]
+    fn momenta_at_positions(&self, i: usize, gravity: &Vec3, dt: f64) -> (Vec3, Vec3) {
+        let half = 0.5 * dt;
+        (
+            self.velocity[i] + (self.force[i] / self.mass[i] + gravity) * half,
+            self.angular_momentum[i] + self.torque[i] * half,
+        )
     }
 
     /// Potential energy, J (paper Eq. 8): sum of m g h with h the height of the centre of mass

@@ -66,12 +66,24 @@ fn spec_of(scenario: &Scenario) -> Cow<'_, FlumeSpec> {
     scenario.flume_spec().expect("a flume or column scenario")
 }
 
+/// What settling watches: E_k,c / E_p, the kinetic energy of the motion of the spheres'
+/// centres ([`crate::body::BodySet::centre_kinetic_energy`], J) over the potential energy of
+/// `sample` (paper Eq. 8, J). Not E_k (paper Eq. 9): the model has no twisting or rolling
+/// resistance, so a sphere spinning about the normal of its only frictional contact keeps its
+/// spin for ever and held a quick column's tank above the threshold with everything else
+/// still.
+fn settled_ratio(sim: &Simulation, sample: &crate::energy::EnergySample) -> f64 {
+    sim.bodies
+        .centre_kinetic_energy(&sim.spheres, &sim.gravity, sim.dt)
+        / sample.potential
+}
+
 /// Pours the scenario's assembly into the tank and settles it with the gate closed, until
-/// E_k / E_p stays below `assembly.settle.threshold` for `assembly.settle.hold`. Clumps are
-/// made as the paper made them (REFERENCE.md section 2): the spheres settle first, then each
-/// is replaced in place by its clump and the tank settles again. With an output folder in
-/// `options`, each phase writes checkpoints there like a run, and a settling checkpoint in
-/// `options.resume` continues its phase.
+/// E_k,c / E_p ([`settled_ratio`]) stays below `assembly.settle.threshold` for
+/// `assembly.settle.hold`. Clumps are made as the paper made them (REFERENCE.md section 2):
+/// the spheres settle first, then each is replaced in place by its clump and the tank
+/// settles again. With an output folder in `options`, each phase writes checkpoints there
+/// like a run, and a settling checkpoint in `options.resume` continues its phase.
 pub fn settle(
     scenario: &Scenario,
     source: &str,
@@ -138,7 +150,8 @@ pub fn settle(
                 _ => " with its clumps in place of the spheres",
             }
         );
-        let ratio = |r: &crate::energy::EnergySample, _: f64| r.kinetic / r.potential;
+        let ratio =
+            |sim: &Simulation, r: &crate::energy::EnergySample, _: f64| settled_ratio(sim, r);
         let end = time_loop::run(
             &mut sim,
             Plan {
@@ -168,10 +181,10 @@ pub fn settle(
             .expect("the loop samples the final state");
         if !end.at_rest {
             return Err(Error::Settle(format!(
-                "the tank did not settle within assembly.settle.max_time = {} s: E_k / E_p = \
+                "the tank did not settle within assembly.settle.max_time = {} s: E_k,c / E_p = \
                  {:.2e} at the end, above assembly.settle.threshold = {}",
                 a.settle.max_time,
-                last.kinetic / last.potential,
+                settled_ratio(&sim, last),
                 a.settle.threshold
             )));
         }
@@ -291,7 +304,7 @@ pub(super) fn run(cx: &Context) -> Result<RunOutcome, Error> {
         },
     )?;
     let dt = scenario.simulation.dt;
-    let ratio = |r: &crate::energy::EnergySample, e0: f64| r.kinetic / e0;
+    let ratio = |_: &Simulation, r: &crate::energy::EnergySample, e0: f64| r.kinetic / e0;
     let mut plan = super::plan(scenario, cx.options);
     plan.rest = Some(Rest {
         detector: resume

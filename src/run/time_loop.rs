@@ -25,8 +25,8 @@ use std::time::{Duration, Instant};
 pub struct Rest<'a> {
     /// The detector.
     pub detector: RestDetector,
-    /// The watched ratio of a sample and E_0 (J), for example E_k / E_0.
-    pub ratio: &'a dyn Fn(&EnergySample, f64) -> f64,
+    /// The watched ratio of the state, its sample and E_0 (J), for example E_k / E_0.
+    pub ratio: &'a dyn Fn(&Simulation, &EnergySample, f64) -> f64,
 }
 
 /// What to do while stepping.
@@ -80,7 +80,7 @@ impl Plan<'_> {
                 r.energy(&row, e0)?;
             }
             if let (Some(rest), Some(_)) = (self.rest.as_mut(), n) {
-                at_rest = rest.detector.at_rest(row.time, (rest.ratio)(&row, e0));
+                at_rest = rest.detector.at_rest(row.time, (rest.ratio)(sim, &row, e0));
             }
         }
         if let Some(r) = self.recorder.as_deref_mut() {

@@ -240,7 +240,9 @@ pub struct SettleSpec {
     /// they fall.
     #[serde(default = "default_loose_fraction")]
     pub loose_fraction: f64,
-    /// Settled is E_k / E_p below this...
+    /// Settled is E_k,c / E_p below this (E_k,c: the kinetic energy of the motion of the
+    /// spheres' centres, so a sphere's spin about its centre does not count; E_p: paper
+    /// Eq. 8)...
     #[serde(default = "default_settle_threshold")]
     pub threshold: f64,
     /// ... for this long, s.
