@@ -1,10 +1,12 @@
-//! Finding candidate contact pairs: Verlet lists with a skin, rebuilt when a sphere has moved
-//! half the skin or a wall has gone. Two searches propose the pairs: parry's bounding volume
-//! hierarchy ([`BvhSearch`], the Rapier engine) and slitflow's own uniform cell grid
-//! ([`GridSearch`], the custom core); the gap itself decides ([`near_pair`], [`near_wall`]).
+//! Finding candidate contact pairs: Verlet lists with a skin, rebuilt when the spheres' moves
+//! may have closed a gap of a whole skin (`moves.rs`) or a wall has gone. Two searches propose
+//! the pairs: parry's bounding volume hierarchy ([`BvhSearch`], the Rapier engine) and
+//! slitflow's own uniform cell grid ([`GridSearch`], the custom core); the gap itself decides
+//! ([`near_pair`], [`near_wall`]).
 
 mod bvh;
 mod grid;
+mod moves;
 mod skin;
 
 pub use bvh::BvhSearch;

@@ -1,10 +1,9 @@
 //! When the candidate lists must be rebuilt.
 
+use super::moves;
 use crate::body::SphereSet;
 use crate::geometry::Wall;
 use crate::math::Vec3;
-use crate::parallel::piece;
-use rayon::prelude::*;
 
 /// Positions and walls at the last rebuild, and the skin, m.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -72,9 +71,9 @@ impl SkinTracker {
         &self.present
     }
 
-    /// True when the lists must be rebuilt: never built, a sphere has moved more than half
-    /// the skin since the last build (so a pair may have closed a gap of a whole skin), or the
-    /// set of walls present at `t` changed.
+    /// True when the lists must be rebuilt: never built, the spheres have moved so that a
+    /// pair, or a sphere and a wall, may have closed a gap of a whole skin since the last
+    /// build ([`moves::stale`]), or the set of walls present at `t` changed.
     pub fn is_stale(&self, spheres: &SphereSet, walls: &[Wall], t: f64) -> bool {
         let next_removal = self
             .next_removal
@@ -82,22 +81,11 @@ impl SkinTracker {
         if self.reference.len() != spheres.len() || t >= next_removal {
             return true;
         }
-        let limit = 0.25 * self.skin * self.skin;
-        let farthest = self.farthest.unwrap_or_else(|| {
-            let span = piece(spheres.len());
-            spheres
-                .position
-                .par_chunks(span)
-                .zip(self.reference.par_chunks(span))
-                .map(|(x, x0)| {
-                    x.iter()
-                        .zip(x0)
-                        .map(|(x, x0)| (x - x0).norm_squared())
-                        .fold(0.0, f64::max)
-                })
-                .reduce(|| 0.0, f64::max)
-        });
-        farthest > limit
+        let (positions, reference) = (&spheres.position[..], &self.reference[..]);
+        let farthest = self
+            .farthest
+            .unwrap_or_else(|| moves::farthest(positions, reference));
+        moves::stale(self.skin, farthest, positions, reference)
     }
 
     /// Finds again, after a restore, what the file leaves out of the `walls`: the earliest
@@ -132,6 +120,7 @@ fn next_removal(walls: &[Wall], present: &[bool]) -> f64 {
 mod tests {
     use super::*;
     use crate::body::BodySet;
+    use crate::detection::near_pair;
     use crate::geometry::WallShape;
     use crate::math::Quat;
 
@@ -153,29 +142,76 @@ mod tests {
         (bodies, spheres, tracker)
     }
 
-    /// Moves body 1 by `dx` m along x from where it was marked and places the spheres,
-    /// telling the tracker how far they went.
-    fn move_second(
-        bodies: &mut BodySet,
-        spheres: &mut SphereSet,
-        tracker: &mut SkinTracker,
-        dx: f64,
-    ) {
-        bodies.position[1].x = 0.1 + dx;
+    /// Moves the two bodies `dx` m each towards each other along x from where they were
+    /// marked and places the spheres, telling the tracker how far they went.
+    fn close_in(bodies: &mut BodySet, spheres: &mut SphereSet, tracker: &mut SkinTracker, dx: f64) {
+        bodies.position[0].x = dx;
+        bodies.position[1].x = 0.1 - dx;
         let farthest = spheres.update_positions(bodies, tracker.reference());
         tracker.moved(farthest);
     }
 
     #[test]
-    fn a_move_of_half_the_skin_makes_the_lists_stale() {
+    fn two_spheres_closing_half_a_skin_each_make_the_lists_stale() {
         let (mut bodies, mut spheres, mut tracker) = two_spheres();
         assert!(!tracker.is_stale(&spheres, &[], 0.0));
-        move_second(&mut bodies, &mut spheres, &mut tracker, 0.45 * SKIN);
+        close_in(&mut bodies, &mut spheres, &mut tracker, 0.45 * SKIN);
         assert!(!tracker.is_stale(&spheres, &[], 0.0));
-        move_second(&mut bodies, &mut spheres, &mut tracker, -0.55 * SKIN);
+        close_in(&mut bodies, &mut spheres, &mut tracker, -0.55 * SKIN);
         assert!(tracker.is_stale(&spheres, &[], 0.0));
         tracker.mark(&spheres, &[], 0.0);
         assert!(!tracker.is_stale(&spheres, &[], 0.0));
+    }
+
+    /// Twenty pairs of spheres, each pair's gap 1.01 skins (so not a candidate), closing on
+    /// each other by `closing` m a step while the whole set drifts along x by half as much:
+    /// the lists go stale before a pair they miss touches, and later than the half-skin rule
+    /// would have them.
+    #[test]
+    fn lists_of_a_drifting_set_go_stale_just_before_a_missed_pair_touches() {
+        let (r, closing) = (0.01, 2e-5);
+        let drift = Vec3::new(0.5 * closing, 0.0, 0.0);
+        let mut bodies = BodySet::with_capacity(40);
+        let mut spheres = SphereSet::default();
+        let mut start = Vec::new();
+        for i in 0..40 {
+            let side = if i % 2 == 0 { -1.0 } else { 1.0 };
+            let at = Vec3::new(0.05 * (i / 2) as f64, side * (r + 0.505 * SKIN), 0.0);
+            let still = Vec3::zeros();
+            bodies.push(at, still, Quat::identity(), still, 1.0, Vec3::repeat(1e-4));
+            spheres.push(i as u32, Vec3::zeros(), r, 0);
+            start.push((at, side));
+        }
+        spheres.update_positions(&bodies, &[]);
+        let mut tracker = SkinTracker::new(SKIN);
+        tracker.mark(&spheres, &[], 0.0);
+        let pairs = || (0..40).flat_map(|a| (a + 1..40).map(move |b| (a, b)));
+        let listed: Vec<(usize, usize)> = pairs()
+            .filter(|&(a, b)| near_pair(&spheres, a, b, SKIN))
+            .collect();
+        assert!(listed.is_empty(), "{listed:?}");
+        let (mut stale_at, mut missed_at) = (None, None);
+        for n in 1..400 {
+            for (b, &(at, side)) in start.iter().enumerate() {
+                bodies.position[b] = at + (drift - Vec3::y() * side * 0.5 * closing) * n as f64;
+            }
+            let farthest = spheres.update_positions(&bodies, tracker.reference());
+            tracker.moved(farthest);
+            if stale_at.is_none() && tracker.is_stale(&spheres, &[], 0.0) {
+                stale_at = Some(n);
+            }
+            if missed_at.is_none() && pairs().any(|(a, b)| near_pair(&spheres, a, b, 0.0)) {
+                missed_at = Some(n);
+            }
+        }
+        let (stale_at, missed_at) = (stale_at.unwrap(), missed_at.unwrap());
+        // The pairs touch after 1.01 skins / closing = 151.5 steps; each sphere has gone
+        // half a skin after 106.1 steps, a whole one after 212.1.
+        assert_eq!(missed_at, 152);
+        assert!(
+            (108..missed_at).contains(&stale_at),
+            "stale at step {stale_at}"
+        );
     }
 
     #[test]
@@ -218,7 +254,7 @@ mod tests {
     fn a_restored_tracker_measures_the_moves_it_was_told_before_the_checkpoint() {
         let (mut bodies, mut spheres, mut tracker) = two_spheres();
         for (dx, stale) in [(0.45 * SKIN, false), (0.55 * SKIN, true)] {
-            move_second(&mut bodies, &mut spheres, &mut tracker, dx);
+            close_in(&mut bodies, &mut spheres, &mut tracker, dx);
             let json = serde_json::to_string(&tracker).unwrap();
             let restored: SkinTracker = serde_json::from_str(&json).unwrap();
             assert_eq!(restored.farthest, None, "not in the file");

@@ -114,7 +114,8 @@ pub enum EngineKind {
 #[serde(deny_unknown_fields)]
 pub struct DetectionSpec {
     /// Skin, m: pairs closer than the sum of their radii plus the skin are candidates; the list
-    /// is rebuilt when a sphere has moved more than half the skin.
+    /// is rebuilt when the spheres' moves may have closed a gap of a whole skin: a sphere gone
+    /// a skin, or two gone farther apart than a skin (`src/detection/moves.rs`).
     #[serde(default = "default_skin")]
     pub skin: f64,
     /// Simulated time between two renumberings of the bodies along the Morton curve of where

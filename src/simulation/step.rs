@@ -1,9 +1,9 @@
 //! The stage order of one step, written once:
 //!
-//! 1. **detect**: rebuild the candidate lists if a sphere has moved half the skin or a wall
-//!    has gone (broad phase), at the positions of this step; before a rebuild, renumber the
-//!    bodies along the Morton curve when `detection.renumber_interval` has passed
-//!    (`src/simulation/numbering.rs`);
+//! 1. **detect**: rebuild the candidate lists if the spheres' moves may have closed a gap of
+//!    a whole skin or a wall has gone (broad phase), at the positions of this step; before a
+//!    rebuild, renumber the bodies along the Morton curve when `detection.renumber_interval`
+//!    has passed (`src/simulation/numbering.rs`);
 //! 2. **forces**: contact kernels and the contact law on every candidate, at the same
 //!    positions, so forces of step n come from the positions of step n (no lag);
 //! 3. **measure**: the energy ledger books this step's losses; a sample of E_p, E_k and
