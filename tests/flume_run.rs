@@ -105,10 +105,11 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
     let dir = folder("dams");
     let tank = tank();
 
+    let closed_out = dir.join("closed");
     let closed = release(
         &quick(&["flume.dam.b_over_dmax=0.0", "flume.dam.height=1.0"]),
         Some(tank),
-        None,
+        Some(&closed_out),
     );
     // Without a dam, on a smooth bed steeper than its friction angle (tan 10 deg), no grain
     // can stop above the measuring section. (Roughness spheres even of 1 mm radius hold a
@@ -175,14 +176,33 @@ fn settled_tank_is_reused_and_trapping_follows_the_dam() {
     assert!(ts.passed_through_slits > 0.0);
     let c = closed.flume.as_ref().unwrap();
     assert!(c.dam_force_peak_n.unwrap() > 0.0);
-    let (tc, ts) = (
-        c.front.unwrap().arrival_t_star,
-        slits.flume.as_ref().unwrap().front.unwrap().arrival_t_star,
+    // The dam acts only on what reaches it: up to the front's passage at the gauge's upstream
+    // end (0.15 m before the face) the two releases are the same to the bit. Not up to the
+    // front's arrival: grains ahead of the front (the front is the leading 0.5 % of the
+    // mass) reach the dam first, pass the slits or bounce off the closed wall, and the two
+    // flows part there. Measured over four numberings of the same tank
+    // (`detection.renumber_interval` 0.03-0.06 s): they parted with the front 0.05-0.11 m
+    // from the face, and the arrivals at the two dams differed by 0 to 0.059 in [t].
+    let gauge_start = c.front_method.gauge_window_s_m.0;
+    let front_rows = |out: &Path| {
+        let f = Columns::read(&out.join("front.csv")).unwrap();
+        let (t, s) = (f.column("t_star").unwrap(), f.column("front_s_m").unwrap());
+        let at_gauge = s.iter().position(|&s| s >= gauge_start).unwrap();
+        (t[at_gauge], s[..=at_gauge].to_vec())
+    };
+    let ((tg, closed_front), (tg_slits, slits_front)) = (front_rows(&closed_out), front_rows(&out));
+    assert_eq!(
+        (tg, &closed_front),
+        (tg_slits, &slits_front),
+        "the front reaches the gauge at s = {gauge_start} m at the same [t] along the same path"
     );
-    assert!(
-        (tc - ts).abs() < 0.02,
-        "the front reaches either dam at the same [t]: {tc} and {ts}"
-    );
+    for s in [&closed, &slits] {
+        let arrival = s.flume.as_ref().unwrap().front.unwrap().arrival_t_star;
+        assert!(
+            arrival > tg,
+            "the front reaches the dam at [t] = {arrival}, after the gauge at {tg}"
+        );
+    }
     files_of_a_flume_run(&out, &slits);
     recording_of_a_flume_run(&out);
 }

@@ -43,12 +43,10 @@ pub fn mixed_poisson_ratio(nu1: f64, nu2: f64) -> f64 {
 pub fn update(history: &mut History, normal: &Vec3, ds: &Vec3, ks: f64, limit: f64) -> f64 {
     let old = history.force;
     let old2 = old.norm_squared();
-    let mut turned = old - normal * normal.dot(&old);
+    let along = normal.dot(&old);
+    let mut turned = old - normal * along;
     if old2 > 0.0 {
-        let in_plane2 = turned.norm_squared();
-        if in_plane2 > 0.0 {
-            turned *= (old2 / in_plane2).sqrt();
-        }
+        turned *= kept_magnitude(along * along / old2, || old2 / turned.norm_squared());
     }
     let trial = turned - ds * ks;
     let trial2 = trial.norm_squared();
@@ -57,9 +55,28 @@ pub fn update(history: &mut History, normal: &Vec3, ds: &Vec3, ks: f64, limit: f
         return 0.0;
     }
     let trial_norm = trial2.sqrt();
-    let direction = trial / trial_norm;
+    let direction = trial * trial_norm.recip();
     history.force = direction * limit;
     (trial_norm - limit) * (direction.dot(&turned) + limit) / (2.0 * ks)
+}
+
+/// The factor 1 / sqrt(1 - x) that gives a force turned into a plane at an angle theta to
+/// it, sin^2 theta = `x`, its magnitude back. A contact's normal turns little in a step
+/// (x about 1e-14 in a deposit, 1e-6 in a flow), and for x < 1e-5 the series
+/// 1 + x / 2 + 3 x^2 / 8, off by under 5 x^3 / 16 (3e-16), saves a square root; else
+/// sqrt(`ratio`()), the squared magnitudes before and after projecting (1 when the force lay
+/// along the normal, which leaves nothing to scale).
+#[inline]
+fn kept_magnitude(x: f64, ratio: impl FnOnce() -> f64) -> f64 {
+    if x < 1e-5 {
+        return 1.0 + x * (0.5 + 0.375 * x);
+    }
+    let r = ratio();
+    if r.is_finite() {
+        r.sqrt()
+    } else {
+        1.0
+    }
 }
 
 /// Elastic energy of the tangential spring F_t^2 / (2 K_s), J (paper Eq. 10).
@@ -101,6 +118,39 @@ mod tests {
         let loss = update(&mut h, &Vec3::z(), &Vec3::zeros(), KS, 0.3);
         assert!((h.force.norm() - 0.3).abs() < 1e-15);
         assert!((loss - (0.16 - 0.09) / (2.0 * KS)).abs() < 1e-15);
+    }
+
+    /// The series below x = 1e-5 and the square root above it give the factor that keeps
+    /// the magnitude to a few parts in 1e16, on both sides of the switch; a spring turned by
+    /// a small angle keeps its magnitude as one turned by a large one does.
+    #[test]
+    fn the_kept_magnitude_is_exact_on_both_sides_of_the_series() {
+        for x in [0.0f64, 1e-14, 1e-9, 1e-6, 9.9e-6, 1.01e-5, 1e-3, 0.3, 0.99] {
+            let exact = 1.0 / (1.0 - x).sqrt();
+            let k = kept_magnitude(x, || 1.0 / (1.0 - x));
+            assert!(
+                (k - exact).abs() <= 4e-16 * exact,
+                "x = {x}: {k} against {exact}"
+            );
+        }
+        assert_eq!(kept_magnitude(1.0, || f64::INFINITY), 1.0);
+        for angle in [1e-7f64, 1e-3, 3e-3, 0.5] {
+            let mut h = History {
+                force: Vec3::new(0.3, 0.0, 0.0),
+            };
+            let normal = Vec3::new(angle.sin(), 0.0, angle.cos());
+            update(&mut h, &normal, &Vec3::zeros(), KS, 10.0);
+            assert!(
+                h.force.dot(&normal).abs() < 1e-16,
+                "angle {angle}: {:?}",
+                h.force
+            );
+            assert!(
+                (h.force.norm() - 0.3).abs() < 2e-16,
+                "angle {angle}: {:?}",
+                h.force
+            );
+        }
     }
 
     #[test]
