@@ -119,8 +119,8 @@ pub struct DetectionSpec {
     #[serde(default = "default_skin")]
     pub skin: f64,
     /// Simulated time between two renumberings of the bodies along the Morton curve of where
-    /// they are, s (at the first list rebuild once it has passed; 0: never). Only the order
-    /// of the sums changes: outputs are in the scenario's numbering.
+    /// they are, s (the lists are rebuilt then; 0: never). Only the order of the sums
+    /// changes: outputs are in the scenario's numbering.
     #[serde(default = "default_renumber_interval")]
     pub renumber_interval: f64,
 }

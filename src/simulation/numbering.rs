@@ -1,10 +1,11 @@
-//! The simulation's own numbering of its bodies and spheres. At a list rebuild, once every
-//! `detection.renumber_interval` (s), the bodies are numbered again along the Morton curve of
-//! where they are ([`crate::geometry::morton`]), each body's spheres following it. A flow
-//! stretches the settled tank's curve order along the flume: at rest after the paper's
-//! release (half width, A-1, b/d_max = 3) consecutive bodies were 0.39 m apart on average,
-//! against 0.024 m along the curve of their final places, and the contact pass read its
-//! partners from anywhere in memory again.
+//! The simulation's own numbering of its bodies and spheres. Once every
+//! `detection.renumber_interval` (s), at that step whatever the lists' staleness, the lists
+//! are rebuilt and the bodies numbered again along the Morton curve of where they are
+//! ([`crate::geometry::morton`]), each body's spheres following it. A flow stretches the
+//! settled tank's curve order along the flume: at rest after the paper's release (half
+//! width, A-1, b/d_max = 3) consecutive bodies were 0.39 m apart on average, against
+//! 0.024 m along the curve of their final places, and the contact pass read its partners
+//! from anywhere in memory again.
 //!
 //! Everything read from outside the step (files, recordings, measurements, messages) is in
 //! the scenario's numbering: [`Simulation::scenario_bodies`], [`Simulation::scenario_spheres`]
@@ -86,14 +87,16 @@ impl Simulation {
         &self.numbering
     }
 
-    /// At a list rebuild, before the search: numbers the bodies along the Morton curve of
-    /// their centres when a renumbering is due, and with them the spheres, both candidate
-    /// lists (coefficients and tangential history kept), the Rapier handles, and the
-    /// numbering. The spheres' tree of the search is built anew.
-    pub(super) fn renumber_if_due(&mut self) {
-        if !self.numbering.due(self.step, self.renumber_every) {
-            return;
-        }
+    /// True when the bodies are to be renumbered at this step.
+    pub(super) fn renumber_due(&self) -> bool {
+        self.numbering.due(self.step, self.renumber_every)
+    }
+
+    /// Before a list rebuild: numbers the bodies along the Morton curve of their centres,
+    /// and with them the spheres, both candidate lists (coefficients and tangential history
+    /// kept), the Rapier handles, and the numbering. The spheres' tree of the search is
+    /// built anew.
+    pub(super) fn renumber(&mut self) {
         self.numbering.renumbered_at = Some(self.step);
         let from: Vec<u32> = morton_order(&self.bodies.position)
             .into_iter()

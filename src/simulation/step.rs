@@ -1,9 +1,9 @@
 //! The stage order of one step, written once:
 //!
 //! 1. **detect**: rebuild the candidate lists if the spheres' moves may have closed a gap of
-//!    a whole skin or a wall has gone (broad phase), at the positions of this step; before a
-//!    rebuild, renumber the bodies along the Morton curve when `detection.renumber_interval`
-//!    has passed (`src/simulation/numbering.rs`);
+//!    a whole skin or a wall has gone (broad phase), at the positions of this step; once
+//!    every `detection.renumber_interval`, renumber the bodies along the Morton curve and
+//!    rebuild (`src/simulation/numbering.rs`);
 //! 2. **forces**: contact kernels and the contact law on every candidate, at the same
 //!    positions, so forces of step n come from the positions of step n (no lag);
 //! 3. **measure**: the energy ledger books this step's losses; a sample of E_p, E_k and
@@ -219,18 +219,24 @@ impl Simulation {
         self.integrate()
     }
 
-    /// Stage 1: rebuilds the candidate lists when they may miss a contact, renumbering the
-    /// bodies first when that is due.
+    /// Stage 1: rebuilds the candidate lists when they may miss a contact, and when a
+    /// renumbering of the bodies is due, renumbering them first. The renumberings fall on
+    /// their own steps, whenever else the lists are rebuilt: a candidate that does not touch
+    /// adds nothing to a body, so when the lists are rebuilt changes no bit of the motion.
     fn detect(&mut self) {
         let t = self.time();
-        if !self
-            .detector
-            .tracker
-            .is_stale(&self.spheres, &self.walls, t)
+        let renumber = self.renumber_due();
+        if !renumber
+            && !self
+                .detector
+                .tracker
+                .is_stale(&self.spheres, &self.walls, t)
         {
             return;
         }
-        self.renumber_if_due();
+        if renumber {
+            self.renumber();
+        }
         self.detector.tracker.mark(&self.spheres, &self.walls, t);
         let present = self.detector.tracker.present().to_vec();
         let start = Instant::now();
@@ -270,6 +276,118 @@ mod tests {
     use crate::math::Vec3;
     use crate::scenario::{parse_str, COLUMN_COLLAPSE};
     use crate::simulation::Simulation;
+
+    /// 120 spheres and clumps dropped 0.045 m apart, from 0.1 to 0.24 m, onto a plane with
+    /// fixed spheres and a box on it in a box of planes: they fall apart, bounce off the bed
+    /// and the box, and meet each other in the air and on the bed.
+    const BOUNCERS: &str = r#"
+        [simulation]
+        dt = 1e-5
+        duration = 0.4
+        seed = 3
+        engine = "ENGINE"
+        [[materials]]
+        name = "grain"
+        youngs_modulus = 1e8
+        poisson_ratio = 0.25
+        density = 2650
+        [[interactions]]
+        materials = ["grain", "grain"]
+        friction = 0.5
+        damping = 0.01
+        [[lattices]]
+        origin = [0.03, 0.03, 0.1]
+        count = [6, 5, 4]
+        spacing = 0.045
+        diameter = [0.02, 0.03]
+        jitter = [0.01, 0.01, 0.01]
+        alphas = [1.0, 2.0]
+        random_orientation = true
+        material = "grain"
+        [[walls]]
+        shape = "plane"
+        point = [0.0, 0.0, 0.0]
+        normal = [0.0, 0.0, 1.0]
+        material = "grain"
+        [[walls]]
+        shape = "plane"
+        point = [0.0, 0.0, 0.0]
+        normal = [0.0, 1.0, 0.0]
+        material = "grain"
+        [[walls]]
+        shape = "plane"
+        point = [0.0, 0.0, 0.0]
+        normal = [1.0, 0.0, 0.0]
+        material = "grain"
+        [[walls]]
+        shape = "plane"
+        point = [0.29, 0.0, 0.0]
+        normal = [-1.0, 0.0, 0.0]
+        material = "grain"
+        [[walls]]
+        shape = "plane"
+        point = [0.0, 0.24, 0.0]
+        normal = [0.0, -1.0, 0.0]
+        material = "grain"
+        [[walls]]
+        shape = "box"
+        center = [0.15, 0.12, 0.0]
+        half_extents = [0.04, 0.03, 0.02]
+        rotation = [0.0, 0.0, 0.5]
+        material = "grain"
+        [[walls]]
+        shape = "sphere"
+        center = [0.05, 0.07, 0.0]
+        radius = 0.025
+        material = "grain"
+        [[walls]]
+        shape = "sphere"
+        center = [0.24, 0.17, 0.0]
+        radius = 0.025
+        material = "grain"
+    "#;
+
+    fn bouncers(engine: &str, skin: f64) -> Simulation {
+        let text = BOUNCERS.replace("ENGINE", engine);
+        let mut s = parse_str(&text, "<bouncers>").unwrap();
+        s.detection.skin = skin;
+        s.detection.renumber_interval = 0.03;
+        Simulation::new(&s)
+    }
+
+    /// A candidate that does not touch adds nothing, and the renumberings fall on their own
+    /// steps: lists of a 0.5, 3 or 20 mm skin, rebuilt at other steps, give the bouncing
+    /// grains the same motion to the bit, on both engines.
+    #[test]
+    fn the_skin_changes_no_bit_of_the_motion() {
+        for engine in ["rapier", "core"] {
+            let run = |skin| {
+                let mut sim = bouncers(engine, skin);
+                let mut touching = 0;
+                for _ in 0..50_000 {
+                    sim.evaluate();
+                    touching += sim.evaluated.expect("evaluated").contacts;
+                    sim.integrate().unwrap();
+                }
+                let motion = (
+                    sim.scenario_bodies().position.clone(),
+                    sim.scenario_bodies().angular_momentum.clone(),
+                );
+                (motion, sim.rebuilds(), touching)
+            };
+            let (reference, rebuilds, touching) = run(0.003);
+            assert!(
+                touching > 50_000,
+                "{engine}: {touching} contact-steps, too few to tell"
+            );
+            for skin in [0.0005, 0.02] {
+                let (motion, other, _) = run(skin);
+                assert_ne!(rebuilds, other, "{engine}: rebuilt as often");
+                let what = format!("{engine}: a skin of {skin} m moved the bodies otherwise");
+                assert!(motion == reference, "{what}");
+            }
+        }
+    }
 
     /// The integration places each piece's spheres in its own pass: on two threads, after
     /// a collapse of spheres and clumps, every sphere sits where its body's pose puts it,
