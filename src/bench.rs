@@ -37,8 +37,10 @@ pub struct BenchResult {
     pub settle_steps: u64,
     /// Wall-clock time of the timed steps, s.
     pub wall_time_s: f64,
-    /// Candidate-list rebuilds during the timed steps.
+    /// Candidate-list rebuilds during the timed steps, whole and partial.
     pub rebuilds: u64,
+    /// Partial rebuilds among them (`detection.partial_rebuilds`).
+    pub partial_rebuilds: u64,
     /// Peak resident memory of the process, bytes (`VmHWM` of /proc/self/status; `None`
     /// where the system does not tell).
     pub peak_memory_bytes: Option<u64>,
@@ -77,7 +79,7 @@ pub fn run(
     }
     sim.evaluate();
     sim.times = StageTimes::default();
-    let rebuilds = sim.rebuilds();
+    let rebuilds = (sim.rebuilds(), sim.partial_rebuilds());
     let start = Instant::now();
     for _ in 0..steps {
         sim.advance()?;
@@ -93,7 +95,8 @@ pub fn run(
         steps,
         settle_steps,
         wall_time_s: wall,
-        rebuilds: sim.rebuilds() - rebuilds,
+        rebuilds: sim.rebuilds() - rebuilds.0,
+        partial_rebuilds: sim.partial_rebuilds() - rebuilds.1,
         peak_memory_bytes: peak_memory(),
         stage_times: sim.times.clone(),
     })

@@ -453,12 +453,14 @@ fn both_searches_find_the_same_candidates_in_a_running_flume() {
         &sim.walls,
         &present,
         skin,
+        slitflow::detection::Scope::All,
     ));
     let grid = sorted(slitflow::detection::GridSearch::default().find(
         &sim.spheres,
         &sim.walls,
         &present,
         skin,
+        slitflow::detection::Scope::All,
     ));
     assert!(
         bvh.wall_pairs.len() > 300,
@@ -526,6 +528,7 @@ fn every_touching_pair_is_a_candidate_at_every_step() {
                     &sim.walls,
                     &present,
                     0.0,
+                    slitflow::detection::Scope::All,
                 );
                 for p in &touching.sphere_pairs {
                     assert!(

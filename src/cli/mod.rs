@@ -624,7 +624,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             } else {
                 sayln!(
                     "{:.3e} particle-steps/s ({} bodies, {} steps in {:.2} s, {} thread{}, \
-                     {} contacts of {} candidates, {} rebuilds)",
+                     {} contacts of {} candidates, {} rebuilds, {} of them partial)",
                     r.particle_steps_per_second,
                     r.bodies,
                     r.steps,
@@ -633,7 +633,8 @@ fn execute(command: Command) -> Result<bool, Error> {
                     if r.threads == 1 { "" } else { "s" },
                     r.contacts,
                     r.candidates,
-                    r.rebuilds
+                    r.rebuilds,
+                    r.partial_rebuilds
                 );
                 if let Some(bytes) = r.peak_memory_bytes {
                     sayln!(

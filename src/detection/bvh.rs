@@ -2,7 +2,7 @@
 //! Rapier's own narrow phase is not used (STACK.md: 3.6 us against 0.65 us per
 //! particle-step).
 
-use super::{near_pair, near_wall, plane_pairs, Candidates};
+use super::{near_pair, near_wall, plane_pairs, Candidates, Scope};
 use crate::body::SphereSet;
 use crate::geometry::Wall;
 use crate::math::{to_glam, Vec3};
@@ -70,20 +70,22 @@ impl BvhSearch {
         self.tree = None;
     }
 
-    /// The candidates at the current positions: trees of bounds inflated by half the skin
-    /// propose, the gap decides. The spheres' tree of the last search is refitted when the
-    /// spheres are the same (parry's binned build was most of a rebuild's time), the walls'
-    /// is kept while the same walls are present; the gap decides, so the trees' shapes never
-    /// change the candidates. The refit and the tree's traversal of itself run on all threads
-    /// (parry's `parallel` feature: the same tree and the same pairs, in the same order, as
-    /// its serial ones), and so does putting the spheres to the walls' tree, each thread's
-    /// pairs in sphere order.
+    /// The candidates of the spheres of `scope` at the current positions: trees of bounds
+    /// inflated by half the skin propose, the gap decides. The spheres' tree of the last
+    /// search is refitted when the spheres are the same (parry's binned build was most of a
+    /// rebuild's time), the walls' is kept while the same walls are present; the gap decides,
+    /// so the trees' shapes never change the candidates. The refit and the tree's traversal
+    /// of itself (all spheres) or the movers' queries of it, grown by the largest slack, run
+    /// on all threads (parry's `parallel` feature: the same tree and the same pairs, in the
+    /// same order, as its serial ones), and so does putting the spheres to the walls' tree,
+    /// each thread's pairs in sphere order.
     pub fn find(
         &mut self,
         spheres: &SphereSet,
         walls: &[Wall],
         present: &[bool],
         skin: f64,
+        scope: Scope,
     ) -> Candidates {
         let half_skin = 0.5 * skin;
         let bounds: Vec<Aabb> = spheres
@@ -111,18 +113,37 @@ impl BvhSearch {
                 Bvh::from_leaves(BvhBuildStrategy::Binned, &bounds)
             }
         };
-        let tree = self.tree.insert(tree);
-        let mut out = Candidates {
-            sphere_pairs: tree
+        let tree = &*self.tree.insert(tree);
+        let sphere_pairs = match scope {
+            Scope::All => tree
                 .traverse_bvtt_single_tree_parallel::<false>()
                 .into_par_iter()
                 .filter(|&(a, b)| near_pair(spheres, a as usize, b as usize, skin))
                 .map(|(a, b)| (a.min(b), a.max(b)))
                 .collect(),
+            Scope::Movers(movers) => movers
+                .list
+                .par_iter()
+                .flat_map_iter(|&s| {
+                    let s = s as usize;
+                    let x = &spheres.position[s];
+                    let grown = inflated(x, x, spheres.radius[s] + half_skin + movers.widest);
+                    tree.intersect_aabb(&grown)
+                        .map(|t| t as usize)
+                        .filter(|&t| {
+                            scope.lists(s, t) && near_pair(spheres, s, t, skin + scope.slack(t))
+                        })
+                        .map(|t| (s.min(t) as u32, s.max(t) as u32))
+                        .collect::<Vec<_>>()
+                })
+                .collect(),
+        };
+        let mut out = Candidates {
+            sphere_pairs,
             wall_pairs: Vec::new(),
         };
 
-        plane_pairs(spheres, walls, present, skin, &mut out.wall_pairs);
+        plane_pairs(spheres, walls, (present, scope), skin, &mut out.wall_pairs);
         let built_for = (present.to_vec(), half_skin);
         if self.walls.as_ref().is_none_or(|t| t.built_for != built_for) {
             self.walls = Some(WallTree::new(walls, present, half_skin));
@@ -137,6 +158,9 @@ impl BvhSearch {
                     let mut pairs = Vec::new();
                     for (j, b) in bounds.iter().enumerate() {
                         let s = c * span + j;
+                        if !scope.searches(s) {
+                            continue;
+                        }
                         pairs.extend(
                             wall_tree
                                 .tree

@@ -1,8 +1,8 @@
 //! Candidate search with slitflow's own uniform grid of cells (the custom core engine): no
-//! parry, no Rapier. Spheres are sorted by cell; each looks at its own and the 26
-//! neighbouring cells. Bounded walls are entered in every cell their bounds reach.
+//! parry, no Rapier. Spheres are sorted by cell; each sphere searched looks at its own and
+//! the 26 neighbouring cells. Bounded walls are entered in every cell their bounds reach.
 
-use super::{near_pair, near_wall, plane_pairs, Candidates};
+use super::{near_pair, near_wall, plane_pairs, Candidates, Scope};
 use crate::body::SphereSet;
 use crate::geometry::Wall;
 use crate::math::Vec3;
@@ -22,17 +22,18 @@ pub struct GridSearch {
 }
 
 impl GridSearch {
-    /// The candidates at the current positions, with cells as wide as the largest sphere
-    /// diameter plus the skin.
+    /// The candidates of the spheres of `scope` at the current positions, with cells as wide
+    /// as the largest sphere diameter plus the skin and the scope's largest slack.
     pub fn find(
         &mut self,
         spheres: &SphereSet,
         walls: &[Wall],
         present: &[bool],
         skin: f64,
+        scope: Scope,
     ) -> Candidates {
         let r_max = spheres.radius.iter().copied().fold(0.0, f64::max);
-        let h = 2.0 * r_max + skin;
+        let h = 2.0 * r_max + skin + scope.widest();
         let cell =
             |x: &Vec3| x.map(|c| ((c / h).floor() as i64).clamp(-HALF_RANGE, HALF_RANGE - 1));
         self.cells.clear();
@@ -47,21 +48,23 @@ impl GridSearch {
         let sphere_runs = runs(&self.cells);
 
         let mut out = Candidates::default();
-        for (s, x) in spheres.position.iter().enumerate() {
+        let searched = || (spheres.position.iter().enumerate()).filter(|(s, _)| scope.searches(*s));
+        for (s, x) in searched() {
             let c = cell(x);
             for d in neighbourhood() {
                 let Some(&(start, end)) = sphere_runs.get(&key(&(c + d))) else {
                     continue;
                 };
                 for &(_, t) in &self.cells[start..end] {
-                    if (t as usize) > s && near_pair(spheres, s, t as usize, skin) {
-                        out.sphere_pairs.push((s as u32, t));
+                    let t = t as usize;
+                    if scope.lists(s, t) && near_pair(spheres, s, t, skin + scope.slack(t)) {
+                        out.sphere_pairs.push((s.min(t) as u32, s.max(t) as u32));
                     }
                 }
             }
         }
 
-        plane_pairs(spheres, walls, present, skin, &mut out.wall_pairs);
+        plane_pairs(spheres, walls, (present, scope), skin, &mut out.wall_pairs);
         self.wall_cells.clear();
         let reach = Vec3::repeat(r_max + skin);
         for (w, wall) in walls.iter().enumerate() {
@@ -73,7 +76,7 @@ impl GridSearch {
             if span.x * span.y * span.z > MAX_WALL_CELLS {
                 out.wall_pairs.extend(
                     (0..spheres.len())
-                        .filter(|&s| near_wall(spheres, s, wall, skin))
+                        .filter(|&s| scope.searches(s) && near_wall(spheres, s, wall, skin))
                         .map(|s| (s as u32, w as u32)),
                 );
                 continue;
@@ -90,7 +93,7 @@ impl GridSearch {
         self.wall_cells.sort_unstable();
         if !self.wall_cells.is_empty() {
             let wall_runs = runs(&self.wall_cells);
-            for (s, x) in spheres.position.iter().enumerate() {
+            for (s, x) in searched() {
                 let Some(&(start, end)) = wall_runs.get(&key(&cell(x))) else {
                     continue;
                 };

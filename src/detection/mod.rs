@@ -2,18 +2,22 @@
 //! may have closed a gap of a whole skin (`moves.rs`) or a wall has gone. Two searches propose
 //! the pairs: parry's bounding volume hierarchy ([`BvhSearch`], the Rapier engine) and
 //! slitflow's own uniform cell grid ([`GridSearch`], the custom core); the gap itself decides
-//! ([`near_pair`], [`near_wall`]).
+//! ([`near_pair`], [`near_wall`]). When only a few spheres have moved, only they are
+//! searched again (`movers.rs`).
 
 mod bvh;
 mod grid;
+mod movers;
 mod moves;
 mod skin;
 
 pub use bvh::BvhSearch;
 pub use grid::GridSearch;
-pub use skin::SkinTracker;
+pub use movers::{Movers, Scope};
+pub use skin::{SkinTracker, Staleness};
 
 use crate::body::SphereSet;
+use crate::contact::ContactList;
 use crate::geometry::Wall;
 use rayon::prelude::*;
 
@@ -24,6 +28,23 @@ pub struct Candidates {
     pub sphere_pairs: Vec<(u32, u32)>,
     /// (sphere, wall) pairs.
     pub wall_pairs: Vec<(u32, u32)>,
+}
+
+impl Candidates {
+    /// Adds the pairs of the lists `spheres` and `walls` that no mover is in: those a partial
+    /// rebuild keeps (`movers.rs`).
+    pub fn keep(&mut self, spheres: &ContactList, walls: &ContactList, movers: &Movers) {
+        let still = |s: u32| !movers.is_mover[s as usize];
+        let kept = |pairs: &mut Vec<(u32, u32)>, list: &ContactList, both: bool| {
+            pairs.par_extend(
+                (list.pairs.par_iter())
+                    .filter(|&&(a, b)| still(a) && (!both || still(b)))
+                    .copied(),
+            )
+        };
+        kept(&mut self.sphere_pairs, spheres, true);
+        kept(&mut self.wall_pairs, walls, false);
+    }
 }
 
 /// The search that proposes candidate pairs.
@@ -52,13 +73,20 @@ impl Search {
 }
 
 impl Detector {
-    /// Lists every pair of spheres of different bodies whose gap is below the skin, and every
-    /// sphere-wall pair likewise, for the walls present (`present[w]`).
-    pub fn rebuild(&mut self, spheres: &SphereSet, walls: &[Wall], present: &[bool]) -> Candidates {
+    /// Lists every pair of spheres of different bodies whose gap is below the skin (plus the
+    /// partner's slack) with a sphere of `scope`, lower index first, and every pair of a sphere
+    /// of `scope` and a wall present (`present[w]`) whose gap is below the skin.
+    pub fn rebuild(
+        &mut self,
+        spheres: &SphereSet,
+        walls: &[Wall],
+        present: &[bool],
+        scope: Scope,
+    ) -> Candidates {
         let skin = self.tracker.skin();
         match &mut self.search {
-            Search::Bvh(s) => s.find(spheres, walls, present, skin),
-            Search::Grid(s) => s.find(spheres, walls, present, skin),
+            Search::Bvh(s) => s.find(spheres, walls, present, skin, scope),
+            Search::Grid(s) => s.find(spheres, walls, present, skin, scope),
         }
     }
 }
@@ -78,12 +106,13 @@ pub fn near_wall(spheres: &SphereSet, s: usize, wall: &Wall, skin: f64) -> bool 
         .is_some()
 }
 
-/// Every (sphere, plane) pair closer than `skin`, for the planes present: unbounded walls,
-/// tested against every sphere by both searches, on all threads, in sphere order.
+/// Every (sphere, plane) pair closer than `skin`, for the planes present and the spheres of
+/// `scope`: unbounded walls, tested against every such sphere by both searches, on all
+/// threads, in sphere order.
 fn plane_pairs(
     spheres: &SphereSet,
     walls: &[Wall],
-    present: &[bool],
+    (present, scope): (&[bool], Scope),
     skin: f64,
     out: &mut Vec<(u32, u32)>,
 ) {
@@ -92,7 +121,7 @@ fn plane_pairs(
             out.par_extend(
                 (0..spheres.len())
                     .into_par_iter()
-                    .filter(|&s| near_wall(spheres, s, wall, skin))
+                    .filter(|&s| scope.searches(s) && near_wall(spheres, s, wall, skin))
                     .map(|s| (s as u32, w as u32)),
             );
         }

@@ -3,7 +3,8 @@
 //!
 //! A rebuild lists every sphere pair whose gap is below the skin s, and every sphere-wall
 //! pair likewise ([`super::near_pair`], [`super::near_wall`]). With d_i the displacement of
-//! sphere i since then (m), the gap of a sphere pair (i, j) has closed by at most
+//! sphere i since then (m; since its own last search when a partial rebuild searched only
+//! the spheres that moved, which `super::movers` shows changes nothing below), the gap of a sphere pair (i, j) has closed by at most
 //! |d_i - d_j|, and that of a sphere and a wall (the walls do not move) by at most |d_i|.
 //! The lists therefore hold every contact while
 //! - |d_i| < s for every sphere (the walls), and

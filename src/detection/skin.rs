@@ -1,17 +1,33 @@
 //! When the candidate lists must be rebuilt.
 
-use super::moves;
+use super::{moves, Movers};
 use crate::body::SphereSet;
 use crate::geometry::Wall;
 use crate::math::Vec3;
 
-/// Positions and walls at the last rebuild, and the skin, m.
+/// Whether, and how, the lists must be rebuilt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Staleness {
+    /// They hold every contact.
+    Fresh,
+    /// Spheres have moved so that they may miss a contact: the movers may be searched again
+    /// alone ([`Movers`]).
+    Moved,
+    /// Never built, or the walls present have changed: a whole rebuild.
+    Whole,
+}
+
+/// Each sphere's place at its last search (a rebuild, or a partial one that searched it),
+/// the walls at the last rebuild, and the skin, m.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SkinTracker {
     skin: f64,
     reference: Vec<Vec3>,
     present: Vec<bool>,
     rebuilds: u64,
+    /// Partial rebuilds since the tracker was made or restored (counted in `rebuilds` too).
+    #[serde(skip)]
+    partial: u64,
     /// The farthest any sphere lies from its place at the last rebuild, squared (m^2), as
     /// last reported by [`SkinTracker::moved`]; unknown (so measured when asked) until then,
     /// and after a restore.
@@ -33,6 +49,7 @@ impl SkinTracker {
             reference: Vec::new(),
             present: Vec::new(),
             rebuilds: 0,
+            partial: 0,
             farthest: None,
             next_removal: None,
         }
@@ -43,12 +60,17 @@ impl SkinTracker {
         self.skin
     }
 
-    /// Number of rebuilds so far.
+    /// Number of rebuilds so far, whole and partial.
     pub fn rebuilds(&self) -> u64 {
         self.rebuilds
     }
 
-    /// The sphere positions at the last rebuild, m.
+    /// Number of partial rebuilds since the tracker was made or restored.
+    pub fn partial_rebuilds(&self) -> u64 {
+        self.partial
+    }
+
+    /// Each sphere's position at its last search, m.
     pub fn reference(&self) -> &[Vec3] {
         &self.reference
     }
@@ -71,21 +93,32 @@ impl SkinTracker {
         &self.present
     }
 
-    /// True when the lists must be rebuilt: never built, the spheres have moved so that a
-    /// pair, or a sphere and a wall, may have closed a gap of a whole skin since the last
-    /// build ([`moves::stale`]), or the set of walls present at `t` changed.
-    pub fn is_stale(&self, spheres: &SphereSet, walls: &[Wall], t: f64) -> bool {
+    /// Whether the lists must be rebuilt: whole when never built or when the set of walls
+    /// present at `t` changed, else when the spheres have moved so that a pair, or a sphere
+    /// and a wall, may have closed a gap of a whole skin since they were searched
+    /// ([`moves::stale`]).
+    pub fn staleness(&self, spheres: &SphereSet, walls: &[Wall], t: f64) -> Staleness {
         let next_removal = self
             .next_removal
             .unwrap_or_else(|| next_removal(walls, &self.present));
         if self.reference.len() != spheres.len() || t >= next_removal {
-            return true;
+            return Staleness::Whole;
         }
         let (positions, reference) = (&spheres.position[..], &self.reference[..]);
         let farthest = self
             .farthest
             .unwrap_or_else(|| moves::farthest(positions, reference));
-        moves::stale(self.skin, farthest, positions, reference)
+        if moves::stale(self.skin, farthest, positions, reference) {
+            Staleness::Moved
+        } else {
+            Staleness::Fresh
+        }
+    }
+
+    /// The movers of a partial rebuild at the current positions, or `None` for a whole one
+    /// ([`Movers::find`]).
+    pub fn movers(&self, spheres: &SphereSet) -> Option<Movers> {
+        Movers::find(&spheres.position, &self.reference, self.skin)
     }
 
     /// Finds again, after a restore, what the file leaves out of the `walls`: the earliest
@@ -93,6 +126,16 @@ impl SkinTracker {
     /// next rebuild asks every wall.
     pub fn resume(&mut self, walls: &[Wall]) {
         self.next_removal = Some(next_removal(walls, &self.present));
+    }
+
+    /// Records a partial rebuild that searched `movers` again at the current positions.
+    pub fn mark_movers(&mut self, spheres: &SphereSet, movers: &Movers) {
+        self.rebuilds += 1;
+        self.partial += 1;
+        for &s in &movers.list {
+            self.reference[s as usize] = spheres.position[s as usize];
+        }
+        self.farthest = Some(movers.widest * movers.widest);
     }
 
     /// Records a rebuild at the current positions and time `t`.
@@ -126,6 +169,11 @@ mod tests {
 
     const SKIN: f64 = 0.003;
 
+    /// True when `tracker` would rebuild the lists of `spheres` among `walls` at `t`.
+    fn stale(tracker: &SkinTracker, spheres: &SphereSet, walls: &[Wall], t: f64) -> bool {
+        tracker.staleness(spheres, walls, t) != Staleness::Fresh
+    }
+
     /// Two single-sphere bodies 0.1 m apart, placed, and a tracker marked at them.
     fn two_spheres() -> (BodySet, SphereSet, SkinTracker) {
         let mut bodies = BodySet::with_capacity(2);
@@ -154,13 +202,13 @@ mod tests {
     #[test]
     fn two_spheres_closing_half_a_skin_each_make_the_lists_stale() {
         let (mut bodies, mut spheres, mut tracker) = two_spheres();
-        assert!(!tracker.is_stale(&spheres, &[], 0.0));
+        assert!(!stale(&tracker, &spheres, &[], 0.0));
         close_in(&mut bodies, &mut spheres, &mut tracker, 0.45 * SKIN);
-        assert!(!tracker.is_stale(&spheres, &[], 0.0));
+        assert!(!stale(&tracker, &spheres, &[], 0.0));
         close_in(&mut bodies, &mut spheres, &mut tracker, -0.55 * SKIN);
-        assert!(tracker.is_stale(&spheres, &[], 0.0));
+        assert!(stale(&tracker, &spheres, &[], 0.0));
         tracker.mark(&spheres, &[], 0.0);
-        assert!(!tracker.is_stale(&spheres, &[], 0.0));
+        assert!(!stale(&tracker, &spheres, &[], 0.0));
     }
 
     /// Twenty pairs of spheres, each pair's gap 1.01 skins (so not a candidate), closing on
@@ -197,7 +245,7 @@ mod tests {
             }
             let farthest = spheres.update_positions(&bodies, tracker.reference());
             tracker.moved(farthest);
-            if stale_at.is_none() && tracker.is_stale(&spheres, &[], 0.0) {
+            if stale_at.is_none() && stale(&tracker, &spheres, &[], 0.0) {
                 stale_at = Some(n);
             }
             if missed_at.is_none() && pairs().any(|(a, b)| near_pair(&spheres, a, b, 0.0)) {
@@ -234,18 +282,15 @@ mod tests {
         resumed.resume(&walls);
         assert_eq!(resumed.next_removal, Some(0.25));
         for t in [tracker.clone(), restored, resumed] {
-            assert!(!t.is_stale(&spheres, &walls, 0.2499));
-            assert!(
-                t.is_stale(&spheres, &walls, 0.25),
-                "the gate at 0.25 s went"
-            );
+            assert!(!stale(&t, &spheres, &walls, 0.2499));
+            assert!(stale(&t, &spheres, &walls, 0.25), "the gate at 0.25 s went");
         }
         tracker.mark(&spheres, &walls, 0.25);
-        assert!(!tracker.is_stale(&spheres, &walls, 0.4999));
-        assert!(tracker.is_stale(&spheres, &walls, 0.5));
+        assert!(!stale(&tracker, &spheres, &walls, 0.4999));
+        assert!(stale(&tracker, &spheres, &walls, 0.5));
         tracker.mark(&spheres, &walls, 0.5);
         assert!(
-            !tracker.is_stale(&spheres, &walls, 1e9),
+            !stale(&tracker, &spheres, &walls, 1e9),
             "no wall is left to go"
         );
     }
@@ -253,13 +298,21 @@ mod tests {
     #[test]
     fn a_restored_tracker_measures_the_moves_it_was_told_before_the_checkpoint() {
         let (mut bodies, mut spheres, mut tracker) = two_spheres();
-        for (dx, stale) in [(0.45 * SKIN, false), (0.55 * SKIN, true)] {
+        for (dx, expected) in [(0.45 * SKIN, false), (0.55 * SKIN, true)] {
             close_in(&mut bodies, &mut spheres, &mut tracker, dx);
             let json = serde_json::to_string(&tracker).unwrap();
             let restored: SkinTracker = serde_json::from_str(&json).unwrap();
             assert_eq!(restored.farthest, None, "not in the file");
-            assert_eq!(restored.is_stale(&spheres, &[], 0.0), stale, "moved {dx} m");
-            assert_eq!(tracker.is_stale(&spheres, &[], 0.0), stale, "moved {dx} m");
+            assert_eq!(
+                stale(&restored, &spheres, &[], 0.0),
+                expected,
+                "moved {dx} m"
+            );
+            assert_eq!(
+                stale(&tracker, &spheres, &[], 0.0),
+                expected,
+                "moved {dx} m"
+            );
         }
     }
 }

@@ -100,7 +100,7 @@ pub struct Summary {
     pub contacts: usize,
     /// Candidate pairs (sphere-sphere and sphere-wall) at the end.
     pub candidate_pairs: usize,
-    /// Candidate-list rebuilds.
+    /// Candidate-list rebuilds, whole and partial (`detection.partial_rebuilds`).
     pub neighbour_rebuilds: u64,
     /// Wall-clock time of the time loop in this process, s (a resumed run: since the resume).
     pub wall_time_s: f64,

@@ -123,6 +123,12 @@ pub struct DetectionSpec {
     /// changes: outputs are in the scenario's numbering.
     #[serde(default = "default_renumber_interval")]
     pub renumber_interval: f64,
+    /// When the lists are stale because at most one sphere in eight has gone more than a
+    /// quarter of the skin since it was last searched, search only those spheres again and
+    /// keep the rest of the lists (`src/detection/movers.rs`); false: rebuild them whole.
+    /// Either way the lists hold every contact, and the motion is the same to the bit.
+    #[serde(default = "yes")]
+    pub partial_rebuilds: bool,
 }
 
 impl Default for DetectionSpec {
@@ -130,6 +136,7 @@ impl Default for DetectionSpec {
         Self {
             skin: default_skin(),
             renumber_interval: default_renumber_interval(),
+            partial_rebuilds: yes(),
         }
     }
 }

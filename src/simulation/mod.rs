@@ -100,6 +100,8 @@ pub struct Simulation {
     numbering: Numbering,
     /// Steps between two renumberings (`None`: never).
     renumber_every: Option<u64>,
+    /// True when the movers alone may be searched again (`detection.partial_rebuilds`).
+    partial_rebuilds: bool,
 }
 
 impl Simulation {
@@ -183,6 +185,7 @@ impl Simulation {
             initial_mass: bodies.total_mass(),
             numbering,
             renumber_every: (every > 0.0).then(|| (every.round() as u64).max(1)),
+            partial_rebuilds: scenario.detection.partial_rebuilds,
             bodies,
         }
     }
@@ -209,9 +212,14 @@ impl Simulation {
         self.initial_mass
     }
 
-    /// Number of candidate-list rebuilds so far.
+    /// Number of candidate-list rebuilds so far, whole and partial.
     pub fn rebuilds(&self) -> u64 {
         self.detector.tracker.rebuilds()
+    }
+
+    /// Number of partial rebuilds since the run was built or restored.
+    pub fn partial_rebuilds(&self) -> u64 {
+        self.detector.tracker.partial_rebuilds()
     }
 
     /// The force the bodies exert on each wall of `walls` (indices into [`Simulation::walls`])

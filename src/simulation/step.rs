@@ -1,9 +1,10 @@
 //! The stage order of one step, written once:
 //!
 //! 1. **detect**: rebuild the candidate lists if the spheres' moves may have closed a gap of
-//!    a whole skin or a wall has gone (broad phase), at the positions of this step; once
-//!    every `detection.renumber_interval`, renumber the bodies along the Morton curve and
-//!    rebuild (`src/simulation/numbering.rs`);
+//!    a whole skin or a wall has gone (broad phase), at the positions of this step, searching
+//!    only the spheres that moved when they are few (`src/detection/movers.rs`); once every
+//!    `detection.renumber_interval`, renumber the bodies along the Morton curve and rebuild
+//!    (`src/simulation/numbering.rs`);
 //! 2. **forces**: contact kernels and the contact law on every candidate, at the same
 //!    positions, so forces of step n come from the positions of step n (no lag);
 //! 3. **measure**: the energy ledger books this step's losses; a sample of E_p, E_k and
@@ -17,6 +18,7 @@
 use super::forces::{self, SharedLoads};
 use super::{DeepestContact, Simulation, StageTimes, Touching};
 use crate::contact::law::{PairParams, Partner, Side};
+use crate::detection::{Scope, Staleness};
 use crate::dynamics::{integrate, Limits};
 use crate::energy::EnergySample;
 use crate::error::Error;
@@ -222,25 +224,42 @@ impl Simulation {
     /// Stage 1: rebuilds the candidate lists when they may miss a contact, and when a
     /// renumbering of the bodies is due, renumbering them first. The renumberings fall on
     /// their own steps, whenever else the lists are rebuilt: a candidate that does not touch
-    /// adds nothing to a body, so when the lists are rebuilt changes no bit of the motion.
+    /// adds nothing to a body, so when and how the lists are rebuilt (whole, or the movers
+    /// alone searched again) changes no bit of the motion.
     fn detect(&mut self) {
         let t = self.time();
         let renumber = self.renumber_due();
-        if !renumber
-            && !self
-                .detector
+        let staleness = if renumber {
+            Staleness::Whole
+        } else {
+            self.detector
                 .tracker
-                .is_stale(&self.spheres, &self.walls, t)
-        {
+                .staleness(&self.spheres, &self.walls, t)
+        };
+        if staleness == Staleness::Fresh {
             return;
         }
         if renumber {
             self.renumber();
         }
-        self.detector.tracker.mark(&self.spheres, &self.walls, t);
-        let present = self.detector.tracker.present().to_vec();
         let start = Instant::now();
-        let found = self.detector.rebuild(&self.spheres, &self.walls, &present);
+        let tracker = &self.detector.tracker;
+        let movers = (staleness == Staleness::Moved && self.partial_rebuilds)
+            .then(|| tracker.movers(&self.spheres))
+            .flatten();
+        let tracker = &mut self.detector.tracker;
+        match &movers {
+            Some(m) => tracker.mark_movers(&self.spheres, m),
+            None => tracker.mark(&self.spheres, &self.walls, t),
+        }
+        let present = tracker.present().to_vec();
+        let scope = movers.as_ref().map_or(Scope::All, Scope::Movers);
+        let mut found = self
+            .detector
+            .rebuild(&self.spheres, &self.walls, &present, scope);
+        if let Some(m) = &movers {
+            found.keep(&self.sphere_contacts, &self.wall_contacts, m);
+        }
         let start = StageTimes::lap(&mut self.times.search, start);
         let (spheres, bodies, materials, walls) =
             (&self.spheres, &self.bodies, &self.materials, &self.walls);
@@ -277,10 +296,9 @@ mod tests {
     use crate::scenario::{parse_str, COLUMN_COLLAPSE};
     use crate::simulation::Simulation;
 
-    /// 120 spheres and clumps dropped 0.045 m apart, from 0.1 to 0.24 m, onto a plane with
-    /// fixed spheres and a box on it in a box of planes: they fall apart, bounce off the bed
-    /// and the box, and meet each other in the air and on the bed.
-    const BOUNCERS: &str = r#"
+    /// A box of planes 0.29 x 0.24 m on a bed at z = 0, one grain material, `ENGINE` to be
+    /// named: the test scenes add their bodies and walls.
+    const BOX: &str = r#"
         [simulation]
         dt = 1e-5
         duration = 0.4
@@ -295,15 +313,6 @@ mod tests {
         materials = ["grain", "grain"]
         friction = 0.5
         damping = 0.01
-        [[lattices]]
-        origin = [0.03, 0.03, 0.1]
-        count = [6, 5, 4]
-        spacing = 0.045
-        diameter = [0.02, 0.03]
-        jitter = [0.01, 0.01, 0.01]
-        alphas = [1.0, 2.0]
-        random_orientation = true
-        material = "grain"
         [[walls]]
         shape = "plane"
         point = [0.0, 0.0, 0.0]
@@ -329,6 +338,21 @@ mod tests {
         point = [0.0, 0.24, 0.0]
         normal = [0.0, -1.0, 0.0]
         material = "grain"
+    "#;
+
+    /// In the [`BOX`], 120 spheres and clumps dropped 0.045 m apart, from 0.1 to 0.24 m,
+    /// onto the bed with fixed spheres and a box on it: they fall apart, bounce off the bed
+    /// and the box, and meet each other in the air and on the bed.
+    const BOUNCERS: &str = r#"
+        [[lattices]]
+        origin = [0.03, 0.03, 0.1]
+        count = [6, 5, 4]
+        spacing = 0.045
+        diameter = [0.02, 0.03]
+        jitter = [0.01, 0.01, 0.01]
+        alphas = [1.0, 2.0]
+        random_orientation = true
+        material = "grain"
         [[walls]]
         shape = "box"
         center = [0.15, 0.12, 0.0]
@@ -347,45 +371,90 @@ mod tests {
         material = "grain"
     "#;
 
-    fn bouncers(engine: &str, skin: f64) -> Simulation {
-        let text = BOUNCERS.replace("ENGINE", engine);
-        let mut s = parse_str(&text, "<bouncers>").unwrap();
+    /// In the [`BOX`], a few grains dropped from 0.06 to 0.12 m onto a layer of 130 spheres
+    /// 20 mm wide at rest on the bed: the stragglers and the deposit of a flume's end.
+    const LAYER: &str = r#"
+        [[lattices]]
+        origin = [0.012, 0.012, 0.0101]
+        count = [13, 10, 1]
+        spacing = 0.022
+        diameter = [0.02, 0.02]
+        material = "grain"
+        [[lattices]]
+        origin = [0.06, 0.06, 0.06]
+        count = [3, 2, 2]
+        spacing = 0.06
+        diameter = [0.02, 0.03]
+        jitter = [0.01, 0.01, 0.01]
+        alphas = [1.0, 2.0]
+        material = "grain"
+    "#;
+
+    /// The bodies' positions and angular momenta (scenario numbering) at the end of a run,
+    /// its rebuilds (all, partial) and the contact-steps it took.
+    type Outcome = ((Vec<Vec3>, Vec<Vec3>), (u64, u64), usize);
+
+    /// The [`Outcome`] of `steps` steps of the scene `bodies` in the [`BOX`] on `engine` with a
+    /// skin of `skin` m, whole or partial rebuilds.
+    fn run(bodies: &str, engine: &str, (skin, partial): (f64, bool), steps: u32) -> Outcome {
+        let text = format!("{BOX}{bodies}").replace("ENGINE", engine);
+        let mut s = parse_str(&text, "<test>").unwrap();
         s.detection.skin = skin;
         s.detection.renumber_interval = 0.03;
-        Simulation::new(&s)
+        s.detection.partial_rebuilds = partial;
+        let mut sim = Simulation::new(&s);
+        let mut touching = 0;
+        for _ in 0..steps {
+            sim.evaluate();
+            touching += sim.evaluated.expect("evaluated").contacts;
+            sim.integrate().unwrap();
+        }
+        let bodies = sim.scenario_bodies();
+        let motion = (bodies.position.clone(), bodies.angular_momentum.clone());
+        (motion, (sim.rebuilds(), sim.partial_rebuilds()), touching)
     }
 
     /// A candidate that does not touch adds nothing, and the renumberings fall on their own
-    /// steps: lists of a 0.5, 3 or 20 mm skin, rebuilt at other steps, give the bouncing
-    /// grains the same motion to the bit, on both engines.
+    /// steps: lists of a 0.5, 3 or 20 mm skin, rebuilt whole at other steps, give the
+    /// bouncing grains the same motion to the bit, on both engines.
     #[test]
     fn the_skin_changes_no_bit_of_the_motion() {
         for engine in ["rapier", "core"] {
-            let run = |skin| {
-                let mut sim = bouncers(engine, skin);
-                let mut touching = 0;
-                for _ in 0..50_000 {
-                    sim.evaluate();
-                    touching += sim.evaluated.expect("evaluated").contacts;
-                    sim.integrate().unwrap();
-                }
-                let motion = (
-                    sim.scenario_bodies().position.clone(),
-                    sim.scenario_bodies().angular_momentum.clone(),
-                );
-                (motion, sim.rebuilds(), touching)
-            };
-            let (reference, rebuilds, touching) = run(0.003);
+            let (reference, rebuilds, touching) = run(BOUNCERS, engine, (0.003, false), 50_000);
             assert!(
                 touching > 50_000,
                 "{engine}: {touching} contact-steps, too few to tell"
             );
             for skin in [0.0005, 0.02] {
-                let (motion, other, _) = run(skin);
+                let (motion, other, _) = run(BOUNCERS, engine, (skin, false), 50_000);
                 assert_ne!(rebuilds, other, "{engine}: rebuilt as often");
                 let what = format!("{engine}: a skin of {skin} m moved the bodies otherwise");
                 assert!(motion == reference, "{what}");
             }
+        }
+    }
+
+    /// Searching only the movers again keeps every contact in the lists: grains falling onto
+    /// a layer at rest and bouncing on it move to the same bit with lists mostly rebuilt in
+    /// part as with lists rebuilt whole, on both engines (a missed contact would change it).
+    #[test]
+    fn partial_rebuilds_change_no_bit_of_the_motion() {
+        for engine in ["rapier", "core"] {
+            let (reference, whole, touching) = run(LAYER, engine, (0.003, false), 40_000);
+            assert!(
+                touching > 500_000,
+                "{engine}: {touching} contact-steps, too few to tell"
+            );
+            assert_eq!(whole.1, 0, "{engine}: partial rebuilds when asked for none");
+            let (motion, rebuilds, _) = run(LAYER, engine, (0.003, true), 40_000);
+            assert!(
+                rebuilds.1 > 20 && 2 * rebuilds.1 > rebuilds.0,
+                "{engine}: {rebuilds:?} rebuilds (all, partial), {whole:?} whole"
+            );
+            assert!(
+                motion == reference,
+                "{engine}: partial rebuilds moved the bodies otherwise"
+            );
         }
     }
 
