@@ -87,7 +87,8 @@ pub fn integrate(
             // The piece's arrays are cut to one length first, so that the loop indexes them
             // without bounds checks, and each new value is kept in a local before it is
             // stored: read back from the arrays, which the compiler cannot tell apart, they
-            // were loaded again, and the loop took half as long again (README, "Benchmark").
+            // were loaded again, and the loop took half as long again (`bench/HISTORY.md`,
+            // "The benchmark against LAMMPS").
             let n = x.len();
             let (v, q, l, w, f, t) = (
                 &mut v[..n],

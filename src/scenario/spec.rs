@@ -92,7 +92,7 @@ pub struct SimulationSpec {
     /// its centre of mass with equal principal moments touches, moves and spins the same
     /// whatever its orientation (paper Eq. 2: omega = L / I), so with false its orientation
     /// stays as it was placed, as in LAMMPS's `atom_style sphere`, which keeps none, and a
-    /// step over spheres costs less (README, "Benchmark"); `bodies.csv` then writes the
+    /// step over spheres costs less (`bench/HISTORY.md`); `bodies.csv` then writes the
     /// placed orientation. Clumps always turn.
     #[serde(default = "yes")]
     pub sphere_orientation: bool,
