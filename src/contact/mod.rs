@@ -3,7 +3,6 @@
 //! ([`ContactList`]).
 
 pub mod balance;
-pub mod incidence;
 pub mod kernel;
 pub mod law;
 mod list;

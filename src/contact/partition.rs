@@ -3,13 +3,13 @@
 //! cut of [`crate::parallel::piece`] that the other passes use), each candidate list at the
 //! whole chunk below where the bodies are cut. A thread evaluates its pieces of the two lists
 //! in pair order and adds each force straight onto the bodies that only its pairs touch; a
-//! body touched by pairs of two pieces is *shared* and sums its pairs' stored forces
-//! afterwards, in pair order. Either way every body adds its sphere pairs in pair order, then
-//! its wall pairs: one thread or many, and any cut, give the same bits. On one thread nothing
-//! is shared. Each piece's share of the work is given by the threads' measured paces
-//! ([`super::balance::Balance`]).
+//! body touched by pairs of two pieces is *shared*: the pieces keep the forces of their
+//! touching pairs on shared bodies, in pair order, and the shared bodies add them once the
+//! pieces are done, the pieces' sphere pairs in piece order, then their wall pairs. Either way
+//! every body adds its sphere pairs in pair order, then its wall pairs: one thread or many,
+//! and any cut, give the same bits. On one thread nothing is shared. Each piece's share of the
+//! work is given by the threads' measured paces ([`super::balance::Balance`]).
 
-use super::incidence::Incidence;
 use super::ContactList;
 use crate::math::Vec3;
 use crate::parallel::{piece, CHUNK};
@@ -33,12 +33,8 @@ pub struct Partition {
     sphere_pairs: Vec<usize>,
     /// First sphere-wall pair of each piece, and the number of pairs at the end.
     wall_pairs: Vec<usize>,
-    /// Per body: touched by the pairs of more than one piece.
-    shared: Vec<bool>,
-    /// The shared bodies, ascending.
-    shared_bodies: Vec<usize>,
-    /// The contacts acting on each shared body.
-    incidence: Incidence,
+    /// Per body: touched by the pairs of more than one piece; `None` when no body is.
+    shared: Option<Vec<bool>>,
     /// The work of each piece's bodies, in the units of [`BODY_WORK`] and [`TOUCHING_WORK`].
     work: Vec<f64>,
 }
@@ -115,19 +111,11 @@ impl Partition {
         for x in strangers {
             shared[x] = true;
         }
-        let shared_bodies: Vec<usize> = (0..bodies).filter(|&b| shared[b]).collect();
-        let incidence = if shared_bodies.is_empty() {
-            Incidence::default()
-        } else {
-            Incidence::new(&shared, owner, sphere_pairs, wall_pairs)
-        };
         Self {
             threads: rayon::current_num_threads(),
             sphere_pairs: sphere_cuts,
             wall_pairs: wall_cuts,
-            shared_bodies,
-            shared,
-            incidence,
+            shared: shared.contains(&true).then_some(shared),
             work: body_cuts
                 .windows(2)
                 .map(|c| work[c[0]..c[1]].iter().sum())
@@ -138,7 +126,7 @@ impl Partition {
 
     /// True when it was cut for the current pool and `bodies` bodies.
     pub fn fits(&self, bodies: usize) -> bool {
-        self.threads == rayon::current_num_threads() && self.shared.len() == bodies
+        self.threads == rayon::current_num_threads() && self.bodies.last() == Some(&bodies)
     }
 
     /// The pieces, in order.
@@ -152,17 +140,7 @@ impl Partition {
 
     /// Per body, true when it is shared between pieces; `None` when no body is (one thread).
     pub fn shared(&self) -> Option<&[bool]> {
-        (!self.shared_bodies.is_empty()).then_some(&self.shared[..])
-    }
-
-    /// The shared bodies, ascending.
-    pub fn shared_bodies(&self) -> &[usize] {
-        &self.shared_bodies
-    }
-
-    /// The contacts acting on each shared body, in pair order.
-    pub fn incidence(&self) -> &Incidence {
-        &self.incidence
+        self.shared.as_deref()
     }
 
     /// The work of each piece, in the units of the work model.
@@ -218,7 +196,7 @@ mod tests {
         let p =
             crate::parallel::with_threads(1, || Partition::new(10, &owner, (&pairs, &walls), even))
                 .unwrap();
-        assert!(p.shared_bodies().is_empty());
+        assert!(p.shared().is_none());
         let pieces: Vec<Piece> = p.pieces().collect();
         assert_eq!(
             pieces,
@@ -253,21 +231,9 @@ mod tests {
         assert_eq!(pieces[1].wall_pairs, 0..4);
         let mut shared = vec![0, 100];
         shared.extend(256..300);
-        assert_eq!(p.shared_bodies(), &shared[..]);
-        // The shared bodies' contacts are listed, sphere pairs first; the others' are not.
-        let of = |b| {
-            p.incidence()
-                .of(b)
-                .map(|i| (i.pair, i.wall, i.second))
-                .collect::<Vec<_>>()
-        };
-        assert_eq!(of(0), [(0, false, false), (0, true, false)]);
-        assert_eq!(
-            of(100),
-            [(99, false, true), (100, false, false), (1, true, false)]
-        );
-        assert_eq!(of(257), [(256, false, true), (257, false, false)]);
-        assert_eq!(of(101), [], "not shared");
+        let flags = p.shared().expect("bodies are shared");
+        let found: Vec<usize> = (0..600).filter(|&b| flags[b]).collect();
+        assert_eq!(found, shared);
     }
 
     #[test]

@@ -34,20 +34,15 @@ pub struct Verdict {
 /// Advances every body by `dt` s under its accumulated force and torque and `gravity`
 /// (m/s^2): v += (F / m + g) dt, x += v dt (paper Eq. 1); L += M dt, then the orientation
 /// turns by the torque-free motion of the full inertia tensor over dt (paper Eq. 2).
-/// Frozen bodies stay where they are. `shared` lists the bodies whose load the force pass
-/// left to be summed here (ascending), and `load(i, x)` gives the force (N) and the torque
-/// about the centre of mass at `x` (N m) of such a body: each piece of bodies writes those of
-/// its own into their force and torque first, on the thread that integrates them, visiting
-/// no other body. The new state is checked against `limits` in the same pass ([`Verdict`]),
-/// and each piece of bodies places its spheres as soon as it has moved them, measuring
-/// their moves from `reference` as [`SphereSet::update_positions`] does.
+/// Frozen bodies stay where they are. The new state is checked against `limits` in the same
+/// pass ([`Verdict`]), and each piece of bodies places its spheres as soon as it has moved
+/// them, measuring their moves from `reference` as [`SphereSet::update_positions`] does.
 pub fn integrate(
     bodies: &mut BodySet,
     (spheres, reference): (&mut SphereSet, &[Vec3]),
     gravity: &Vec3,
     limits: Limits,
     dt: f64,
-    (shared, load): (&[usize], impl Fn(usize, &Vec3) -> (Vec3, Vec3) + Sync),
 ) -> Verdict {
     let BodySet {
         position,
@@ -79,11 +74,6 @@ pub fn integrate(
         .map(|(c, (x, v, q, l, w, f, t, placed))| {
             let mut verdict = Verdict::default();
             let first = c * span;
-            let own = shared.partition_point(|&b| b < first)
-                ..shared.partition_point(|&b| b < first + x.len());
-            for &i in &shared[own] {
-                (f[i - first], t[i - first]) = load(i, &x[i - first]);
-            }
             // The piece's arrays are cut to one length first, so that the loop indexes them
             // without bounds checks, and each new value is kept in a local before it is
             // stored: read back from the arrays, which the compiler cannot tell apart, they

@@ -2,18 +2,17 @@
 //!
 //! The pass is cut among the threads by a [`Partition`]: each thread evaluates its pieces of
 //! the two candidate lists in pair order and adds every force straight onto the bodies only
-//! its pairs touch; the few bodies touched from two pieces sum their pairs' stored forces
-//! afterwards, in the integration's pass ([`SharedLoads`], through the partition's [`Incidence`]). Every
-//! body adds its sphere-sphere pairs in pair order, then its sphere-wall pairs, and the
-//! energy totals are added chunk by chunk in chunk order (the pieces start at whole chunks):
-//! any number of threads, and any cut, gives the same bits.
+//! its pairs touch; of the few bodies touched from two pieces (shared) each piece keeps the
+//! forces of its touching pairs ([`SharedForce`]), which the shared bodies add once the
+//! pieces are done. Every body adds its sphere-sphere pairs in pair order, then its
+//! sphere-wall pairs, and the energy totals are added chunk by chunk in chunk order (the
+//! pieces start at whole chunks): any number of threads, and any cut, gives the same bits.
 //! On one thread it is one piece and nothing is shared. Each piece's pass is timed, and the
 //! pass is cut again when the threads' paces drift apart
 //! ([`crate::contact::balance::Balance`]).
 
 use super::{Simulation, StageTimes};
 use crate::body::{BodySet, SphereSet};
-use crate::contact::incidence::Incidence;
 use crate::contact::kernel::{sphere_sphere, ContactGeometry};
 use crate::contact::law::{self, evaluate, tangential::History, PairParams};
 use crate::contact::partition::{Partition, Piece};
@@ -34,6 +33,20 @@ pub struct PairForce {
     /// Where it acts, m.
     pub point: Vec3,
 }
+
+/// The force of a touching pair on a shared body, kept by its piece of the force pass.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SharedForce {
+    /// The pair's bodies: its first sphere's, its partner's (`None` for a wall).
+    bodies: (usize, Option<usize>),
+    /// The force on the first.
+    force: PairForce,
+}
+
+/// What one piece of the force pass keeps for the shared bodies: the forces of its touching
+/// sphere-sphere pairs, then of its sphere-wall pairs, that act on a shared body, each in
+/// pair order.
+pub(super) type SharedForces = [Vec<SharedForce>; 2];
 
 /// Losses of the contacts of one list this step, J, how many touch, and the deepest.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -159,10 +172,9 @@ where
     }
 }
 
-/// Computes every contact force and the forces and torques on every body but the shared
-/// ones (left to [`SharedLoads`]), and returns the contacts' energy terms and the deepest
-/// contact. A candidate that does not touch loses its history (REFERENCE.md section 1: reset
-/// on separation).
+/// Computes every contact force and the force and torque on every body, and returns the
+/// contacts' energy terms and the deepest contact. A candidate that does not touch loses its
+/// history (REFERENCE.md section 1: reset on separation).
 pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
     let Simulation {
         bodies,
@@ -172,8 +184,8 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         wall_contacts,
         partition,
         balance,
-        pair_forces,
         wall_forces,
+        shared_forces,
         dt,
         times,
         ..
@@ -219,43 +231,61 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         balance.start(partition.work().len());
         StageTimes::lap(&mut times.cut, start);
     }
-    pair_forces.resize(sphere_contacts.len(), PairForce::default());
     wall_forces.resize(wall_contacts.len(), PairForce::default());
     let partition = &*partition;
     let pieces: Vec<Piece> = partition.pieces().collect();
+    shared_forces.resize_with(pieces.len(), SharedForces::default);
     let forces = cut(force, pieces.iter().map(|p| p.bodies.clone()));
     let torques = cut(torque, pieces.iter().map(|p| p.bodies.clone()));
-    let sphere_ranges: Vec<Range<usize>> = pieces.iter().map(|p| p.sphere_pairs.clone()).collect();
+    let sphere_ranges = pieces.iter().map(|p| p.sphere_pairs.clone());
     let wall_ranges: Vec<Range<usize>> = pieces.iter().map(|p| p.wall_pairs.clone()).collect();
-    let sphere_parts = parts(&mut sphere_contacts.history, pair_forces, &sphere_ranges);
-    let wall_parts = parts(&mut wall_contacts.history, wall_forces, &wall_ranges);
+    let sphere_parts = cut(&mut sphere_contacts.history, sphere_ranges);
+    let wall_parts: Vec<_> = cut(&mut wall_contacts.history, wall_ranges.iter().cloned())
+        .into_iter()
+        .zip(cut(wall_forces, wall_ranges.iter().cloned()))
+        .collect();
     let sphere_list = (&sphere_contacts.pairs[..], &sphere_contacts.params[..]);
     let wall_list = (&wall_contacts.pairs[..], &wall_contacts.params[..]);
     let (partials, seconds): (Vec<_>, Vec<f64>) = pieces
         .into_par_iter()
         .zip(forces)
         .zip(torques)
+        .zip(shared_forces.par_iter_mut())
         .zip(sphere_parts)
         .zip(wall_parts)
-        .map(|((((piece, force), torque), sp), wp)| {
-            let start = Instant::now();
-            force.iter_mut().for_each(|f| *f = Vec3::zeros());
-            torque.iter_mut().for_each(|t| *t = Vec3::zeros());
-            let mut own = Own {
-                first: piece.bodies.start,
-                force,
-                torque,
-                position: motion.position,
-                shared: partition.shared(),
-            };
-            let totals = (
-                piece_pass(sphere_list, sp, &pairs, &mut own),
-                piece_pass(wall_list, wp, &wall_pairs, &mut own),
-            );
-            (totals, start.elapsed().as_secs_f64())
-        })
+        .map(
+            |(((((piece, force), torque), [to_spheres, to_walls]), sphere_history), walls)| {
+                let start = Instant::now();
+                force.iter_mut().for_each(|f| *f = Vec3::zeros());
+                torque.iter_mut().for_each(|t| *t = Vec3::zeros());
+                let mut own = Own {
+                    first: piece.bodies.start,
+                    force,
+                    torque,
+                    position: motion.position,
+                    shared: partition.shared(),
+                };
+                let (wall_history, out) = walls;
+                let totals = (
+                    piece_pass(
+                        sphere_list,
+                        (sphere_history, None, piece.sphere_pairs.start),
+                        &pairs,
+                        (&mut own, to_spheres),
+                    ),
+                    piece_pass(
+                        wall_list,
+                        (wall_history, Some(out), piece.wall_pairs.start),
+                        &wall_pairs,
+                        (&mut own, to_walls),
+                    ),
+                );
+                (totals, start.elapsed().as_secs_f64())
+            },
+        )
         .unzip();
     balance.record(seconds);
+    add_shared(bodies, partition.shared(), shared_forces);
     let (spheres_totals, walls_totals): (Vec<_>, Vec<_>) = partials.into_iter().unzip();
     let pp = add_in_order(spheres_totals.into_iter().flatten());
     let pc = add_in_order(walls_totals.into_iter().flatten());
@@ -272,6 +302,32 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         contacts: pp.contacts + pc.contacts,
     };
     (energy, deepest)
+}
+
+/// Adds the forces the pieces kept for the shared bodies (`shared`, per body) onto them, and
+/// their torques about the bodies' centres: the pieces' sphere-sphere pairs in piece order,
+/// then their sphere-wall pairs, so each body adds its pairs in pair order, as a body that
+/// is not shared does ([`Own::add`]). Each piece kept them in its pair order and the pieces'
+/// ranges follow each other in the lists.
+fn add_shared(bodies: &mut BodySet, shared: Option<&[bool]>, kept: &[SharedForces]) {
+    let Some(shared) = shared else { return };
+    let BodySet {
+        position,
+        force,
+        torque,
+        ..
+    } = bodies;
+    for list in 0..2 {
+        for s in kept.iter().flat_map(|k| &k[list]) {
+            let (a, b) = s.bodies;
+            for (body, sign) in [(Some(a), 1.0), (b, -1.0)] {
+                if let Some(body) = body.filter(|&x| shared[x]) {
+                    let load = (&mut force[body], &mut torque[body]);
+                    Own::add(load, &position[body], &s.force, sign);
+                }
+            }
+        }
+    }
 }
 
 /// The bodies one piece adds forces to directly: those of its range that no other piece's
@@ -300,71 +356,69 @@ impl Own<'_> {
         if self.is_shared(b) {
             return;
         }
+        let i = b - self.first;
+        Own::add(
+            (&mut self.force[i], &mut self.torque[i]),
+            &self.position[b],
+            pf,
+            sign,
+        );
+    }
+
+    /// Adds `sign` times the force of `pf` to a body's `force` (N) and its torque about the
+    /// body's centre `x` (m) to its `torque` (N m).
+    #[inline]
+    fn add((force, torque): (&mut Vec3, &mut Vec3), x: &Vec3, pf: &PairForce, sign: f64) {
         let f = pf.force * sign;
-        self.force[b - self.first] += f;
-        self.torque[b - self.first] += (pf.point - self.position[b]).cross(&f);
+        *force += f;
+        *torque += (pf.point - x).cross(&f);
     }
 }
 
-/// Evaluates the candidates `range` of a list (`pairs` and their `params`; `history` and
-/// `out` the range's own) in pair order, adds each force onto the piece's own bodies and
-/// keeps it in `out` where a shared body or the wall loads will read it. Returns the energy
-/// terms chunk by chunk (the range starts at a whole chunk).
+/// Evaluates the candidates of a list (`pairs` and their `params`) from `first` on, one per
+/// `history` of the piece's range, in pair order, adds each force onto the piece's own bodies
+/// and keeps it in `out` when given (the wall list's, for the walls' loads) and in `shared`
+/// when it touches a shared body. Returns the energy terms chunk by chunk (the range starts
+/// at a whole chunk).
 fn piece_pass<G, R>(
     (pairs, params): (&[(u32, u32)], &[PairParams]),
-    (history, out, range): Part,
+    (history, mut out, first): (&mut [History], Option<&mut [PairForce]>, usize),
     pass: &Pass<G, R>,
-    own: &mut Own,
+    (own, shared): (&mut Own, &mut Vec<SharedForce>),
 ) -> Vec<Totals>
 where
     G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
     R: Fn(u32, u32) -> f64 + Sync,
 {
-    let mut chunks = Vec::with_capacity(range.len().div_ceil(CHUNK));
-    for (c, (history, out)) in history
-        .chunks_mut(CHUNK)
-        .zip(out.chunks_mut(CHUNK))
-        .enumerate()
-    {
+    shared.clear();
+    let mut chunks = Vec::with_capacity(history.len().div_ceil(CHUNK));
+    for (c, history) in history.chunks_mut(CHUNK).enumerate() {
         let mut chunk = Totals::default();
-        for (j, (h, o)) in history.iter_mut().zip(out).enumerate() {
-            let k = range.start + c * CHUNK + j;
-            let pair = pairs[k];
-            let force = pass.pair_force(pair, &params[k], h, &mut chunk);
+        for (j, h) in history.iter_mut().enumerate() {
+            let i = c * CHUNK + j;
+            let pair = pairs[first + i];
+            let force = pass.pair_force(pair, &params[first + i], h, &mut chunk);
+            if let Some(out) = out.as_deref_mut() {
+                out[i] = force.unwrap_or_default();
+            }
+            let Some(force) = force else { continue };
             let a = pass.body(pair.0);
             // The partner: another body, or none for a wall (whose index is not a sphere's).
             let b = pass.with_partner.then(|| pass.body(pair.1));
-            if let Some(pf) = &force {
-                own.apply(a, pf, 1.0);
-                if let Some(b) = b {
-                    own.apply(b, pf, -1.0);
-                }
+            own.apply(a, &force, 1.0);
+            if let Some(b) = b {
+                own.apply(b, &force, -1.0);
             }
-            if b.is_none_or(|b| own.is_shared(a) || own.is_shared(b)) {
-                *o = force.unwrap_or_default();
+            if own.is_shared(a) || b.is_some_and(|b| own.is_shared(b)) {
+                shared.push(SharedForce {
+                    bodies: (a, b),
+                    force,
+                });
             }
         }
         chunks.push(chunk);
     }
     chunks
-}
-
-/// One piece's part of a candidate list: its histories, its stored forces, its pairs.
-type Part<'a> = (&'a mut [History], &'a mut [PairForce], Range<usize>);
-
-/// The parts of a candidate list (histories `history`, stored forces `out`) of the pieces'
-/// pair `ranges`.
-fn parts<'a>(
-    history: &'a mut [History],
-    out: &'a mut [PairForce],
-    ranges: &[Range<usize>],
-) -> Vec<Part<'a>> {
-    cut(history, ranges.iter().cloned())
-        .into_iter()
-        .zip(cut(out, ranges.iter().cloned()))
-        .zip(ranges.iter().cloned())
-        .map(|((h, o), r)| (h, o, r))
-        .collect()
 }
 
 /// The elastic energy stored in every contact at the current state, J (paper Eq. 10,
@@ -402,72 +456,6 @@ pub(super) fn wall_loads(sim: &Simulation, walls: &[usize]) -> Vec<Vec3> {
         }
     }
     loads
-}
-
-/// The loads of the bodies shared between the pieces of the last force pass, which no piece
-/// could add alone (the partition's module says which): each is the sum of its pairs' stored
-/// forces, sphere pairs then wall pairs, each in pair order, as a body that is not shared
-/// adds them. The integration sums them in its own pass over the bodies, each piece of
-/// bodies visiting only its shared ones ([`crate::dynamics::integrate`]); whatever reads the
-/// bodies' forces before it (an energy sample, a body frozen outside the domain) has them
-/// summed first ([`complete_shared`]).
-pub(super) struct SharedLoads<'a> {
-    bodies: &'a [usize],
-    incidence: &'a Incidence,
-    pairs: &'a [PairForce],
-    walls: &'a [PairForce],
-}
-
-impl<'a> SharedLoads<'a> {
-    /// The shared bodies of `partition`, with the contacts acting on each
-    /// ([`Partition::incidence`]) and the stored forces of the two lists (none shared on one
-    /// thread).
-    pub(super) fn new(
-        partition: &'a Partition,
-        pairs: &'a [PairForce],
-        walls: &'a [PairForce],
-    ) -> Self {
-        Self {
-            bodies: partition.shared_bodies(),
-            incidence: partition.incidence(),
-            pairs,
-            walls,
-        }
-    }
-
-    /// The shared bodies, ascending.
-    pub(super) fn bodies(&self) -> &'a [usize] {
-        self.bodies
-    }
-
-    /// The force (N) on shared body `b` and its torque about the body's centre of mass at
-    /// `centre` (N m).
-    #[inline]
-    pub(super) fn of(&self, b: usize, centre: &Vec3) -> (Vec3, Vec3) {
-        let (mut force, mut torque) = (Vec3::zeros(), Vec3::zeros());
-        for i in self.incidence.of(b) {
-            let p = if i.wall {
-                &self.walls[i.pair]
-            } else {
-                &self.pairs[i.pair]
-            };
-            let f = if i.second { -p.force } else { p.force };
-            force += f;
-            torque += (p.point - centre).cross(&f);
-        }
-        (force, torque)
-    }
-}
-
-/// Sums the loads of the shared bodies of the last force pass into their force and torque
-/// now ([`SharedLoads`]); the integration sums them again to the same bits, and on one
-/// thread nothing is shared.
-pub(super) fn complete_shared(sim: &mut Simulation) {
-    let loads = SharedLoads::new(&sim.partition, &sim.pair_forces, &sim.wall_forces);
-    let bodies = &mut sim.bodies;
-    for &b in loads.bodies() {
-        (bodies.force[b], bodies.torque[b]) = loads.of(b, &bodies.position[b]);
-    }
 }
 
 #[cfg(test)]

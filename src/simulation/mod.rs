@@ -24,7 +24,7 @@ use crate::geometry::{Domain, Wall};
 use crate::material::MaterialTable;
 use crate::math::Vec3;
 use crate::scenario::{EngineKind, GuardSpec, Scenario, WallSpec};
-use forces::{Deepest, PairForce};
+use forces::{Deepest, PairForce, SharedForces};
 
 /// The deepest contact of a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,8 +83,10 @@ pub struct Simulation {
     pub times: StageTimes,
     partition: Partition,
     balance: Balance,
-    pair_forces: Vec<PairForce>,
+    /// The force of each sphere-wall candidate this step (the walls' loads).
     wall_forces: Vec<PairForce>,
+    /// What each piece of this step's force pass kept for the shared bodies.
+    shared_forces: Vec<SharedForces>,
     detector: Detector,
     datum: f64,
     evaluated: Option<StepEnergy>,
@@ -169,8 +171,8 @@ impl Simulation {
             times: StageTimes::default(),
             partition: Partition::default(),
             balance: Balance::default(),
-            pair_forces: Vec::new(),
             wall_forces: Vec::new(),
+            shared_forces: Vec::new(),
             detector: Detector {
                 tracker: skin,
                 search,
@@ -230,7 +232,7 @@ impl Simulation {
     }
 
     /// Drops the cut among threads after the candidate lists changed: the next force pass
-    /// cuts them again, with the table of the shared bodies' contacts.
+    /// cuts them again.
     fn forget_cut(&mut self) {
         self.partition = Partition::default();
     }

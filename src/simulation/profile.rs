@@ -15,13 +15,12 @@ pub struct StageTimes {
     /// Stage 2: contact forces and their gathering onto bodies.
     pub forces: Duration,
     /// Of stage 2: the cut of the pass among threads, made after a rebuild and when the
-    /// threads' paces drift apart, with its table of the shared bodies' contacts.
+    /// threads' paces drift apart.
     pub cut: Duration,
     /// Stage 3: energy samples.
     pub measure: Duration,
     /// Stage 4: the guards' checks of the state (deepest overlap, bodies outside the
-    /// domain), integration (with the loads of the bodies shared between the threads'
-    /// pieces of the force pass) and sphere placement.
+    /// domain), integration and sphere placement.
     pub integrate: Duration,
 }
 

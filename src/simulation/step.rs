@@ -15,7 +15,7 @@
 //!
 //! Recording (time series, summaries) is done by the caller from [`Simulation::sample`].
 
-use super::forces::{self, SharedLoads};
+use super::forces;
 use super::{DeepestContact, Simulation, StageTimes, Touching};
 use crate::contact::law::{PairParams, Partner, Side};
 use crate::detection::{Scope, Staleness};
@@ -56,7 +56,6 @@ impl Simulation {
         self.evaluate();
         let start = Instant::now();
         let contacts = self.evaluated.expect("evaluated above");
-        forces::complete_shared(self);
         let potential = self.bodies.potential_energy(&self.gravity, self.datum);
         let kinetic = self.bodies.kinetic_energy(&self.gravity, self.dt);
         let elastic = forces::elastic_energy(self);
@@ -79,7 +78,6 @@ impl Simulation {
         let start = Instant::now();
         self.check_overlap()?;
         self.check_domain()?;
-        let shared = SharedLoads::new(&self.partition, &self.pair_forces, &self.wall_forces);
         let limits = Limits {
             max_speed: self.max_speed,
             domain: &self.domain,
@@ -90,7 +88,6 @@ impl Simulation {
             &self.gravity,
             limits,
             self.dt,
-            (shared.bodies(), |b, x| shared.of(b, x)),
         );
         self.may_be_outside = verdict.outside;
         self.detector.tracker.moved(verdict.farthest);
@@ -200,7 +197,6 @@ impl Simulation {
                     })
                 }
                 EscapePolicy::Continue => {
-                    forces::complete_shared(self);
                     let kinetic = self.bodies.freeze(i, &self.gravity, self.dt);
                     self.ledger.escape(kinetic);
                     eprintln!(
