@@ -190,27 +190,9 @@ fn sigterm_stops_with_a_checkpoint_and_the_outputs_so_far() {
         .spawn()
         .unwrap();
     stop_when(&mut child, &part.join("checkpoint-a.bin"), |c| {
-        let pid = c.id().to_string();
-        assert!(Command::new("kill")
-            .args(["-TERM", &pid])
-            .status()
-            .unwrap()
-            .success());
+        sigterm(c, 1)
     });
-    let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(128 + 15), "exit code 128 + SIGTERM");
-    // Regression: the full-width paper case stopped by SIGTERM after 1 h 54 min printed no
-    // `--profile`, the failure returning before the print; the stopped run reports its stages.
-    let log = String::from_utf8_lossy(&out.stderr);
-    let forces = log
-        .lines()
-        .skip_while(|l| *l != "stage times:")
-        .find_map(|l| l.trim().strip_prefix("forces"))
-        .and_then(|rest| rest.split_whitespace().next()?.parse::<f64>().ok());
-    assert!(forces.is_some_and(|s| s > 0.0), "no stage times: {log}");
-    let stopped = summary_without_wall_clock(&part);
-    let reason = stopped["stop_reason"].as_str().unwrap();
-    assert!(reason.starts_with("interrupted by signal 15"), "{reason}");
+    let stopped = stopped_by_sigterm(&part, child);
     assert!(stopped["steps"].as_u64().unwrap() < 100_000);
     for f in ["bodies.csv", "energy.csv", "recording.rrd"] {
         assert!(part.join(f).exists(), "{f} written when stopped");
@@ -234,6 +216,65 @@ fn sigterm_stops_with_a_checkpoint_and_the_outputs_so_far() {
     );
     assert!(!part.join("checkpoint-a.bin").exists());
     assert!(!part.join("checkpoint-b.bin").exists());
+}
+
+#[test]
+fn sigterm_sent_twice_at_once_as_timeout_does_still_stops_with_a_checkpoint() {
+    // Regression: runs timed under `timeout -s TERM` sometimes ended at once with no
+    // checkpoint and no `--profile`, as a second signal does: `timeout` signals the process,
+    // then its process group, and the second copy, handled apart from the first, ended it.
+    let part = folder("sigterm-twice");
+    let mut child = run_into(&part, &["--profile"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    stop_when(&mut child, &part.join("checkpoint-a.bin"), |c| {
+        sigterm(c, 2)
+    });
+    let stopped = stopped_by_sigterm(&part, child);
+    let reason = stopped["stop_reason"].as_str().unwrap();
+    let written = reason
+        .split("checkpoint ")
+        .nth(1)
+        .and_then(|rest| rest.split(": ").next())
+        .map(Path::new);
+    assert!(
+        written.is_some_and(Path::exists),
+        "no checkpoint named: {reason}"
+    );
+}
+
+/// Sends SIGTERM to `child` `times` times, one `kill` after the other.
+fn sigterm(child: &Child, times: usize) {
+    let pid = child.id().to_string();
+    for _ in 0..times {
+        assert!(Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .unwrap()
+            .success());
+    }
+}
+
+/// The summary of the run into `part` that `child` ran (with `--profile`, its standard error
+/// piped) until SIGTERM stopped it, after checking that it stopped as a signal asks: exit
+/// code 128 + 15, its stage times printed, the signal named as the stop reason.
+fn stopped_by_sigterm(part: &Path, child: Child) -> serde_json::Value {
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(128 + 15), "exit code 128 + SIGTERM");
+    // Regression: the full-width paper case stopped by SIGTERM after 1 h 54 min printed no
+    // `--profile`, the failure returning before the print; the stopped run reports its stages.
+    let log = String::from_utf8_lossy(&out.stderr);
+    let forces = log
+        .lines()
+        .skip_while(|l| *l != "stage times:")
+        .find_map(|l| l.trim().strip_prefix("forces"))
+        .and_then(|rest| rest.split_whitespace().next()?.parse::<f64>().ok());
+    assert!(forces.is_some_and(|s| s > 0.0), "no stage times: {log}");
+    let stopped = summary_without_wall_clock(part);
+    let reason = stopped["stop_reason"].as_str().unwrap();
+    assert!(reason.starts_with("interrupted by signal 15"), "{reason}");
+    stopped
 }
 
 /// `slitflow settle` of the quick column as a mixture of spheres and alpha = 1.5 clumps

@@ -6,9 +6,11 @@ use crate::error::Error;
 use crate::output::Provenance;
 use crate::scenario::Scenario;
 use signal_hook::consts::{SIGINT, SIGTERM};
+use signal_hook::iterator::Signals;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, AtomicUsize};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
+use std::time::Instant;
 
 /// The newest checkpoint of `dir` (for `--resume DIR`) and the provenance of its run.
 pub(super) fn resumed(dir: &Path) -> Result<(Checkpoint, Provenance), Error> {
@@ -53,19 +55,34 @@ pub(super) fn checkpoint_for(
     }
 }
 
+/// How long after the first signal another one still counts as the same delivery, s.
+/// `timeout` sends its signal to the process and then to its process group, so the process
+/// receives it twice, microseconds apart.
+const SAME_DELIVERY: f64 = 0.5;
+
 /// A flag that the first SIGINT or SIGTERM sets to its number, so the run stops at the next
-/// step with a checkpoint; a second one ends the process at once.
+/// step with a checkpoint; another one later than [`SAME_DELIVERY`] ends the process at once
+/// (exit code 128 + its number), one sooner is the same delivery again and changes nothing.
+/// The signals are taken by a thread of their own, which reads the clock.
 pub(super) fn stop_on_signals() -> Result<Arc<AtomicUsize>, Error> {
     let stop = Arc::new(AtomicUsize::new(0));
-    let twice = Arc::new(AtomicBool::new(false));
-    for signal in [SIGINT, SIGTERM] {
-        let register = || -> std::io::Result<()> {
-            signal_hook::flag::register_conditional_shutdown(signal, 128 + signal, twice.clone())?;
-            signal_hook::flag::register(signal, twice.clone())?;
-            signal_hook::flag::register_usize(signal, stop.clone(), signal as usize)?;
-            Ok(())
-        };
-        register().map_err(|e| Error::Usage(format!("signal handlers: {e}")))?;
-    }
+    let mut signals = Signals::new([SIGINT, SIGTERM])
+        .map_err(|e| Error::Usage(format!("signal handlers: {e}")))?;
+    let flag = stop.clone();
+    std::thread::spawn(move || {
+        let mut first: Option<Instant> = None;
+        for signal in signals.forever() {
+            match first {
+                None => {
+                    first = Some(Instant::now());
+                    flag.store(signal as usize, Ordering::SeqCst);
+                }
+                Some(t) if t.elapsed().as_secs_f64() > SAME_DELIVERY => {
+                    signal_hook::low_level::exit(128 + signal)
+                }
+                Some(_) => {}
+            }
+        }
+    });
     Ok(stop)
 }
