@@ -319,15 +319,21 @@ fn add_shared(bodies: &mut BodySet, shared: Option<&[bool]>, kept: &[SharedForce
     } = bodies;
     for list in 0..2 {
         for s in kept.iter().flat_map(|k| &k[list]) {
-            let (a, b) = s.bodies;
-            for (body, sign) in [(Some(a), 1.0), (b, -1.0)] {
-                if let Some(body) = body.filter(|&x| shared[x]) {
-                    let load = (&mut force[body], &mut torque[body]);
-                    Own::add(load, &position[body], &s.force, sign);
-                }
+            for (body, sign) in signed_ends(s.bodies).filter(|&(x, _)| shared[x]) {
+                let load = (&mut force[body], &mut torque[body]);
+                Own::add(load, &position[body], &s.force, sign);
             }
         }
     }
+}
+
+/// The bodies of a pair (its first sphere's, its partner's or `None` for a wall) with the
+/// sign of the pair's force on each: plus on the first, minus on the partner.
+#[inline]
+fn signed_ends((a, b): (usize, Option<usize>)) -> impl Iterator<Item = (usize, f64)> {
+    [(Some(a), 1.0), (b, -1.0)]
+        .into_iter()
+        .filter_map(|(x, sign)| Some((x?, sign)))
 }
 
 /// The bodies one piece adds forces to directly: those of its range that no other piece's
@@ -349,13 +355,10 @@ impl Own<'_> {
         self.shared.is_some_and(|s| s[b])
     }
 
-    /// Adds `sign` times the force of `pf` to body `b` and its torque about the centre of
-    /// mass, when `b` is the piece's own.
+    /// Adds `sign` times the force of `pf` to the piece's body `b` and its torque about the
+    /// centre of mass.
     #[inline]
     fn apply(&mut self, b: usize, pf: &PairForce, sign: f64) {
-        if self.is_shared(b) {
-            return;
-        }
         let i = b - self.first;
         Own::add(
             (&mut self.force[i], &mut self.torque[i]),
@@ -402,18 +405,21 @@ where
                 out[i] = force.unwrap_or_default();
             }
             let Some(force) = force else { continue };
-            let a = pass.body(pair.0);
             // The partner: another body, or none for a wall (whose index is not a sphere's).
-            let b = pass.with_partner.then(|| pass.body(pair.1));
-            own.apply(a, &force, 1.0);
-            if let Some(b) = b {
-                own.apply(b, &force, -1.0);
+            let bodies = (
+                pass.body(pair.0),
+                pass.with_partner.then(|| pass.body(pair.1)),
+            );
+            let mut keep = false;
+            for (body, sign) in signed_ends(bodies) {
+                if own.is_shared(body) {
+                    keep = true;
+                } else {
+                    own.apply(body, &force, sign);
+                }
             }
-            if own.is_shared(a) || b.is_some_and(|b| own.is_shared(b)) {
-                shared.push(SharedForce {
-                    bodies: (a, b),
-                    force,
-                });
+            if keep {
+                shared.push(SharedForce { bodies, force });
             }
         }
         chunks.push(chunk);
