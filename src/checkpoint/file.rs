@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 /// simulation's numbering of the bodies; 3: the bodies keep their inverse mass and rotation
 /// constants; 4: the energy ledger's losses no longer carry the elastic energy, which is
 /// computed when sampled; 5: a body's rotation constants say whether its orientation turns,
-/// `simulation.sphere_orientation`).
-const MAGIC: &[u8; 8] = b"SFCKPT05";
+/// `simulation.sphere_orientation`; 6: a candidate pair keeps only the coefficients its
+/// sizes and masses set, K_n and the dashpot).
+const MAGIC: &[u8; 8] = b"SFCKPT06";
 
 /// The two slots of a run's folder, written in turn.
 pub const SLOTS: [&str; 2] = ["checkpoint-a.bin", "checkpoint-b.bin"];

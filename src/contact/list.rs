@@ -2,7 +2,7 @@
 //! flat arrays. The list is rebuilt by the broad phase; history carries over to the pairs that
 //! stay candidates.
 
-use super::law::{tangential::History, PairParams};
+use super::law::{tangential::History, SizedParams};
 use crate::body::SphereIndex;
 use crate::parallel::piece;
 use rayon::prelude::*;
@@ -13,8 +13,9 @@ use rayon::prelude::*;
 pub struct ContactList {
     /// (sphere, partner) pairs, sorted.
     pub pairs: Vec<(SphereIndex, u32)>,
-    /// Mixed coefficients of each pair.
-    pub params: Vec<PairParams>,
+    /// The coefficients of each pair that its spheres' sizes and bodies' masses set (those
+    /// its materials set are looked up when it touches).
+    pub params: Vec<SizedParams>,
     /// Tangential history of each pair.
     pub history: Vec<History>,
 }
@@ -35,7 +36,7 @@ impl ContactList {
     /// the lower index first, its tangential force then turned to act on the new first
     /// sphere; the list is sorted again, each pair with its coefficients and history.
     pub fn renumber(&mut self, sphere_to: &[u32], partners_are_spheres: bool) {
-        let mut moved: Vec<((SphereIndex, u32), PairParams, History)> = self
+        let mut moved: Vec<((SphereIndex, u32), SizedParams, History)> = self
             .pairs
             .iter()
             .zip(&self.params)
@@ -69,11 +70,11 @@ impl ContactList {
     pub fn replace(
         &mut self,
         pairs: Vec<(SphereIndex, u32)>,
-        params: impl Fn(SphereIndex, u32) -> PairParams + Sync,
+        params: impl Fn(SphereIndex, u32) -> SizedParams + Sync,
     ) {
         let pairs = sorted_without_repeats(pairs);
         let old = (&self.pairs[..], &self.params[..], &self.history[..]);
-        let stretches: Vec<(Vec<PairParams>, Vec<History>)> = pairs
+        let stretches: Vec<(Vec<SizedParams>, Vec<History>)> = pairs
             .par_chunks(piece(pairs.len()))
             .map(|stretch| {
                 let mut k = old.0.partition_point(|p| *p < stretch[0]);
@@ -193,11 +194,11 @@ mod tests {
     #[test]
     fn history_follows_pairs_across_a_rebuild() {
         let mut list = ContactList::default();
-        list.replace(vec![(3, 4), (0, 1), (1, 2)], |_, _| PairParams::default());
+        list.replace(vec![(3, 4), (0, 1), (1, 2)], |_, _| SizedParams::default());
         assert_eq!(list.pairs, vec![(0, 1), (1, 2), (3, 4)]);
         list.history[1].force = Vec3::new(1.0, 2.0, 3.0);
         list.history[2].force = Vec3::new(4.0, 5.0, 6.0);
-        list.replace(vec![(3, 4), (0, 2), (1, 2)], |_, _| PairParams::default());
+        list.replace(vec![(3, 4), (0, 2), (1, 2)], |_, _| SizedParams::default());
         assert_eq!(list.pairs, vec![(0, 2), (1, 2), (3, 4)]);
         assert_eq!(list.history[0].force, Vec3::zeros());
         assert_eq!(list.history[1].force, Vec3::new(1.0, 2.0, 3.0));
@@ -207,10 +208,9 @@ mod tests {
     #[test]
     fn a_pair_kept_across_a_rebuild_keeps_its_coefficients_and_a_new_one_is_mixed() {
         let mixed = |kn: f64| {
-            move |a: u32, b: u32| PairParams {
+            move |a: u32, b: u32| SizedParams {
                 kn,
-                ks: (10 * a + b) as f64,
-                ..PairParams::default()
+                damping: (10 * a + b) as f64,
             }
         };
         let old: Vec<(u32, u32)> = (0..3000).map(|i| (i / 3, i % 3 + 1000)).collect();
@@ -235,7 +235,7 @@ mod tests {
                 };
                 let p = &list.params[k];
                 assert_eq!(
-                    (p.kn, p.ks),
+                    (p.kn, p.damping),
                     (kn, (10 * a + b) as f64),
                     "pair {k}, {threads} threads"
                 );
@@ -249,9 +249,9 @@ mod tests {
 
     #[test]
     fn renumbered_pairs_keep_their_history_on_the_new_first_sphere() {
-        let params = |a: u32, b: u32| PairParams {
+        let params = |a: u32, b: u32| SizedParams {
             kn: (10 * a + b) as f64,
-            ..PairParams::default()
+            ..SizedParams::default()
         };
         let mut list = ContactList::default();
         list.replace(vec![(0, 1), (1, 2), (0, 3)], params);

@@ -175,12 +175,12 @@ fn body_work(bodies: usize, owner: &[u32], lists: [&ContactList; 2]) -> Vec<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::law::PairParams;
+    use crate::contact::law::SizedParams;
 
     /// A candidate list of `pairs`, none touching.
     fn list(pairs: Vec<(u32, u32)>) -> ContactList {
         let mut l = ContactList::default();
-        l.replace(pairs, |_, _| PairParams::default());
+        l.replace(pairs, |_, _| SizedParams::default());
         l
     }
 

@@ -14,11 +14,14 @@
 use super::{Simulation, StageTimes};
 use crate::body::{BodySet, SphereSet};
 use crate::contact::kernel::{sphere_sphere, ContactGeometry};
-use crate::contact::law::{self, evaluate, tangential::History, PairParams};
+use crate::contact::law::{
+    self, evaluate, tangential::History, MaterialParams, PairParams, SizedParams,
+};
 use crate::contact::partition::{Partition, Piece};
 use crate::contact::ContactList;
 use crate::energy::StepEnergy;
 use crate::geometry::Wall;
+use crate::material::MaterialTable;
 use crate::math::Vec3;
 use crate::parallel::{self, add_in_order, cut, CHUNK};
 use rayon::prelude::*;
@@ -112,10 +115,45 @@ fn wall_geometry<'a>(
     |s, w| walls[w as usize].contact(&spheres.position[s as usize], spheres.radius[s as usize])
 }
 
-/// One contact list's pass: how to find a pair's geometry, whether the partner is a body
-/// (else a wall), and what the pairs read: sphere owners, body motion, the time step (s).
-struct Pass<'a, G: Fn(u32, u32) -> Option<ContactGeometry> + Sync, R: Fn(u32, u32) -> f64 + Sync> {
+/// The material part of the coefficients of sphere pair (`a`, `b`).
+fn pair_materials<'a>(
+    spheres: &'a SphereSet,
+    materials: &'a MaterialTable,
+) -> impl Fn(u32, u32) -> MaterialParams + Sync + 'a {
+    |a, b| {
+        let (a, b) = (spheres.material[a as usize], spheres.material[b as usize]);
+        MaterialParams::new(
+            materials.get(a).poisson_ratio,
+            Some(materials.get(b).poisson_ratio),
+            materials.pair(a, b).friction,
+        )
+    }
+}
+
+/// The material part of the coefficients of sphere `s` against wall `w`.
+fn wall_materials<'a>(
+    spheres: &'a SphereSet,
+    walls: &'a [Wall],
+    materials: &'a MaterialTable,
+) -> impl Fn(u32, u32) -> MaterialParams + Sync + 'a {
+    |s, w| {
+        let s = spheres.material[s as usize];
+        let pair = materials.pair(s, walls[w as usize].material);
+        MaterialParams::new(materials.get(s).poisson_ratio, None, pair.friction)
+    }
+}
+
+/// One contact list's pass: how to find a pair's geometry and the material part of its
+/// coefficients, whether the partner is a body (else a wall), and what the pairs read:
+/// sphere owners, body motion, the time step (s).
+struct Pass<'a, G, M, R>
+where
+    G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
+    M: Fn(u32, u32) -> MaterialParams + Sync,
+    R: Fn(u32, u32) -> f64 + Sync,
+{
     geometry: G,
+    material: M,
     smaller_radius: R,
     with_partner: bool,
     owner: &'a [u32],
@@ -123,9 +161,10 @@ struct Pass<'a, G: Fn(u32, u32) -> Option<ContactGeometry> + Sync, R: Fn(u32, u3
     dt: f64,
 }
 
-impl<G, R> Pass<'_, G, R>
+impl<G, M, R> Pass<'_, G, M, R>
 where
     G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
+    M: Fn(u32, u32) -> MaterialParams + Sync,
     R: Fn(u32, u32) -> f64 + Sync,
 {
     /// The body of sphere `s`.
@@ -134,14 +173,14 @@ where
         self.owner[s as usize] as usize
     }
 
-    /// The force of candidate pair (`a`, `b`) with coefficients `params`, updating its history
-    /// and adding its losses to `totals`; `None` (and a reset history) when it does not
-    /// touch.
+    /// The force of candidate pair (`a`, `b`) with the sized part of its coefficients
+    /// `sized`, updating its history and adding its losses to `totals`; `None` (and a reset
+    /// history) when it does not touch.
     #[inline]
     fn pair_force(
         &self,
         (a, b): (u32, u32),
-        params: &PairParams,
+        sized: &SizedParams,
         history: &mut History,
         totals: &mut Totals,
     ) -> Option<PairForce> {
@@ -153,7 +192,8 @@ where
         if self.with_partner {
             v_rel -= self.motion.at(self.body(b), &g.point);
         }
-        let f = evaluate(params, &g, &v_rel, self.dt, history);
+        let params = PairParams::of(sized, &(self.material)(a, b));
+        let f = evaluate(&params, &g, &v_rel, self.dt, history);
         totals.damping += f.damping_loss;
         totals.friction += f.friction_loss;
         totals.contacts += 1;
@@ -180,6 +220,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         bodies,
         spheres,
         walls,
+        materials,
         sphere_contacts,
         wall_contacts,
         partition,
@@ -190,7 +231,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
         times,
         ..
     } = sim;
-    let (spheres, walls, dt) = (&*spheres, &*walls, *dt);
+    let (spheres, walls, materials, dt) = (&*spheres, &*walls, &*materials, *dt);
     let BodySet {
         position,
         velocity,
@@ -206,6 +247,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
     };
     let pairs = Pass {
         geometry: pair_geometry(spheres),
+        material: pair_materials(spheres, materials),
         smaller_radius: |a: u32, b: u32| spheres.radius[a as usize].min(spheres.radius[b as usize]),
         with_partner: true,
         owner: &spheres.body,
@@ -214,6 +256,7 @@ pub(super) fn accumulate(sim: &mut Simulation) -> (StepEnergy, Deepest) {
     };
     let wall_pairs = Pass {
         geometry: wall_geometry(spheres, walls),
+        material: wall_materials(spheres, walls, materials),
         smaller_radius: |s: u32, _| spheres.radius[s as usize],
         with_partner: false,
         owner: &spheres.body,
@@ -383,14 +426,15 @@ impl Own<'_> {
 /// and keeps it in `out` when given (the wall list's, for the walls' loads) and in `shared`
 /// when it touches a shared body. Returns the energy terms chunk by chunk (the range starts
 /// at a whole chunk).
-fn piece_pass<G, R>(
-    (pairs, params): (&[(u32, u32)], &[PairParams]),
+fn piece_pass<G, M, R>(
+    (pairs, params): (&[(u32, u32)], &[SizedParams]),
     (history, mut out, first): (&mut [History], Option<&mut [PairForce]>, usize),
-    pass: &Pass<G, R>,
+    pass: &Pass<G, M, R>,
     (own, shared): (&mut Own, &mut Vec<SharedForce>),
 ) -> Vec<Totals>
 where
     G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
+    M: Fn(u32, u32) -> MaterialParams + Sync,
     R: Fn(u32, u32) -> f64 + Sync,
 {
     shared.clear();
@@ -433,21 +477,31 @@ where
 /// the integration, it is the energy of that pass's contacts. Sphere pairs then wall pairs,
 /// each added chunk by chunk in pair order, on any number of threads.
 pub(super) fn elastic_energy(sim: &Simulation) -> f64 {
-    let (spheres, walls) = (&sim.spheres, &sim.walls);
-    stored_energy(&sim.sphere_contacts, pair_geometry(spheres))
-        + stored_energy(&sim.wall_contacts, wall_geometry(spheres, walls))
+    let (spheres, walls, materials) = (&sim.spheres, &sim.walls, &sim.materials);
+    stored_energy(
+        &sim.sphere_contacts,
+        (pair_geometry(spheres), pair_materials(spheres, materials)),
+    ) + stored_energy(
+        &sim.wall_contacts,
+        (
+            wall_geometry(spheres, walls),
+            wall_materials(spheres, walls, materials),
+        ),
+    )
 }
 
 /// The elastic energy of the candidates of `list` that touch, with `geometry` the list's
-/// contact kernel, J.
-fn stored_energy<G>(list: &ContactList, geometry: G) -> f64
+/// contact kernel and `material` the material part of its coefficients, J.
+fn stored_energy<G, M>(list: &ContactList, (geometry, material): (G, M)) -> f64
 where
     G: Fn(u32, u32) -> Option<ContactGeometry> + Sync,
+    M: Fn(u32, u32) -> MaterialParams + Sync,
 {
     parallel::sum(list.len(), |k| {
         let (a, b) = list.pairs[k];
         geometry(a, b).map_or(0.0, |g| {
-            law::elastic_energy(&list.params[k], g.overlap, &list.history[k])
+            let params = PairParams::of(&list.params[k], &material(a, b));
+            law::elastic_energy(&params, g.overlap, &list.history[k])
         })
     })
 }

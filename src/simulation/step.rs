@@ -17,7 +17,7 @@
 
 use super::forces;
 use super::{DeepestContact, Simulation, StageTimes, Touching};
-use crate::contact::law::{PairParams, Partner, Side};
+use crate::contact::law::{Partner, Side, SizedParams};
 use crate::detection::{Scope, Staleness};
 use crate::dynamics::{integrate, Limits};
 use crate::energy::EnergySample;
@@ -271,7 +271,7 @@ impl Simulation {
         };
         let mix = |a: u32, partner: &Partner, material_b| {
             let c = materials.pair(spheres.material[a as usize], material_b);
-            PairParams::mix(&side(a), partner, c.friction, c.damping)
+            SizedParams::mix(&side(a), partner, c.damping)
         };
         self.sphere_contacts.replace(found.sphere_pairs, |a, b| {
             mix(a, &Partner::Sphere(side(b)), spheres.material[b as usize])
