@@ -202,6 +202,17 @@ fn bench_prints_json() {
     assert_eq!(r["steps"], 200);
     assert_eq!(r["settle_steps"], 15000);
     assert!(r["contacts"].as_u64().unwrap() > 0);
+    let host = &r["host"];
+    assert!(host["cpus"].as_u64().unwrap() >= 1, "{host}");
+    let latency = host["read_latency_ns"].as_array().unwrap();
+    assert_eq!(latency.len(), 2, "{host}");
+    assert!(latency.iter().all(|t| t.as_f64().unwrap() > 0.0), "{host}");
+    let steal = host["steal_fraction"].as_f64().unwrap();
+    let others = host["others_fraction"].as_f64().unwrap();
+    assert!(
+        (0.0..=1.0).contains(&steal) && (0.0..=1.0).contains(&others),
+        "{host}"
+    );
     let lead = |after: &str| {
         slitflow(&[
             "bench",

@@ -643,6 +643,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                         bytes as f64 / 1e3 / r.bodies as f64
                     );
                 }
+                sayln!("{}", r.host);
             }
             if profile {
                 eprint!("stage times:\n{}", r.stage_times);

@@ -3,7 +3,11 @@
 //! this kind of machine; the scenario is `scenarios/bench.toml`. Any other scenario can be
 //! timed the same way; a flume's (or a column's) from the release of its settled tank, as
 //! `slitflow run` starts it, so that the paper's cases are timed in the state they run in.
+//! The host's state over the timed steps is measured with them ([`host`]).
 
+pub mod host;
+
+use self::host::{HostState, HostWatch};
 use crate::assembly::SettledTank;
 use crate::error::Error;
 use crate::run::{prepare, settled_path};
@@ -14,7 +18,7 @@ use std::path::Path;
 use std::time::Instant;
 
 /// The embedded benchmark scenario.
-pub const BENCH_SCENARIO: &str = include_str!("../scenarios/bench.toml");
+pub const BENCH_SCENARIO: &str = include_str!("../../scenarios/bench.toml");
 /// Name of the embedded benchmark scenario in messages.
 pub const BENCH_SCENARIO_NAME: &str = "<embedded scenarios/bench.toml>";
 
@@ -44,6 +48,8 @@ pub struct BenchResult {
     /// Peak resident memory of the process, bytes (`VmHWM` of /proc/self/status; `None`
     /// where the system does not tell).
     pub peak_memory_bytes: Option<u64>,
+    /// What the host did while the steps were timed.
+    pub host: HostState,
     /// Wall-clock time per stage of the timed steps.
     #[serde(skip)]
     pub stage_times: StageTimes,
@@ -65,6 +71,7 @@ pub fn run(
             "--after {t}: the untimed lead must be a finite number of seconds, 0 or more"
         )));
     }
+    let mut watch = HostWatch::start();
     let tank = release_tank(scenario, source, base_dir)?;
     let (mut sim, _) = prepare(scenario, source, tank.as_ref())?;
     let settle = after.unwrap_or_else(|| {
@@ -80,11 +87,14 @@ pub fn run(
     sim.evaluate();
     sim.times = StageTimes::default();
     let rebuilds = (sim.rebuilds(), sim.partial_rebuilds());
+    watch.mark();
     let start = Instant::now();
     for _ in 0..steps {
         sim.advance()?;
     }
     let wall = start.elapsed().as_secs_f64();
+    let peak_memory_bytes = peak_memory();
+    let host = watch.stop();
     let contacts = sim.sample().contacts;
     Ok(BenchResult {
         particle_steps_per_second: sim.bodies.len() as f64 * steps as f64 / wall,
@@ -97,7 +107,8 @@ pub fn run(
         wall_time_s: wall,
         rebuilds: sim.rebuilds() - rebuilds.0,
         partial_rebuilds: sim.partial_rebuilds() - rebuilds.1,
-        peak_memory_bytes: peak_memory(),
+        peak_memory_bytes,
+        host,
         stage_times: sim.times.clone(),
     })
 }
