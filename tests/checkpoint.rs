@@ -258,7 +258,8 @@ fn sigterm(child: &Child, times: usize) {
 
 /// The summary of the run into `part` that `child` ran (with `--profile`, its standard error
 /// piped) until SIGTERM stopped it, after checking that it stopped as a signal asks: exit
-/// code 128 + 15, its stage times printed, the signal named as the stop reason.
+/// code 128 + 15, its stage times and the host's state printed, the signal named as the stop
+/// reason.
 fn stopped_by_sigterm(part: &Path, child: Child) -> serde_json::Value {
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(128 + 15), "exit code 128 + SIGTERM");
@@ -271,6 +272,10 @@ fn stopped_by_sigterm(part: &Path, child: Child) -> serde_json::Value {
         .find_map(|l| l.trim().strip_prefix("forces"))
         .and_then(|rest| rest.split_whitespace().next()?.parse::<f64>().ok());
     assert!(forces.is_some_and(|s| s > 0.0), "no stage times: {log}");
+    assert!(
+        log.lines().any(|l| l.starts_with("host: ")),
+        "no host's state: {log}"
+    );
     let stopped = summary_without_wall_clock(part);
     let reason = stopped["stop_reason"].as_str().unwrap();
     assert!(reason.starts_with("interrupted by signal 15"), "{reason}");

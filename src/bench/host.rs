@@ -70,9 +70,10 @@ impl std::fmt::Display for HostState {
     }
 }
 
-/// A watch on the host: started at the start of a benchmark, before the run holds any
-/// memory (so that the probe's buffer does not raise the peak memory the benchmark reports),
-/// marked when the timed steps start and stopped when they end.
+/// A watch on the host: started at the start of a benchmark or of a profiled run
+/// (`slitflow run --profile`), before the run holds any memory (so that the probe's buffer
+/// does not raise the peak memory the benchmark reports), marked when the timed steps start
+/// (at once for a run: its steps are all timed) and stopped when they end.
 pub struct HostWatch {
     latency_before: f64,
     times: Option<(CpuTimes, u64)>,
@@ -93,7 +94,7 @@ impl HostWatch {
     }
 
     /// Notes the CPU times, then probes the read latency again.
-    pub fn stop(self) -> HostState {
+    pub fn stop(&self) -> HostState {
         let fractions = self.times.zip(cpu_times()).map(|((m0, own0), (m1, own1))| {
             let total = m1.total.saturating_sub(m0.total).max(1) as f64;
             let busy = m1.busy.saturating_sub(m0.busy);

@@ -93,10 +93,12 @@ pub fn settle(
         .assembly
         .as_ref()
         .ok_or_else(|| Error::Usage(format!("{source}: has no [assembly] to settle")))?;
+    // Settling prints no profile, so it keeps no watch on the host.
     let cx = Context {
         scenario,
         source,
         options,
+        host: None,
     };
     let Layout {
         mut templates,

@@ -8,6 +8,7 @@ pub mod time_loop;
 pub use flume::{layout, settle, settled_path, Layout};
 
 use crate::assembly::{self, SettledTank};
+use crate::bench::host::HostWatch;
 use crate::material::MaterialTable;
 
 use crate::checkpoint::{Checkpoint, Origin, Stage, Writer};
@@ -48,7 +49,8 @@ pub struct RunOptions {
     /// [`Error::Interrupted`].
     pub stop: Option<Arc<AtomicUsize>>,
     /// Print the wall-clock time of each stage of the step in this process on standard
-    /// error when the time loop ends, however it ended (a signal, a guard or the end).
+    /// error when the time loop ends, however it ended (a signal, a guard or the end), and
+    /// the host's state over the process ([`crate::bench::host`]).
     pub profile: bool,
 }
 
@@ -136,11 +138,7 @@ fn unoverlapped(sim: &mut Simulation, scenario: &Scenario, source: &str) -> Resu
 /// its outputs (the summary's `stop_reason` says why, `bodies.csv` holds the state at that
 /// step) and returns the error.
 pub fn run(scenario: &Scenario, source: &str, options: &RunOptions) -> Result<RunOutcome, Error> {
-    let cx = Context {
-        scenario,
-        source,
-        options,
-    };
+    let cx = Context::new(scenario, source, options);
     if scenario.flume_spec().is_some() {
         return flume::run(&cx);
     }
@@ -205,6 +203,8 @@ struct Context<'a> {
     scenario: &'a Scenario,
     source: &'a str,
     options: &'a RunOptions,
+    /// The watch on the host, from the start of the run (with `--profile`).
+    host: Option<HostWatch>,
 }
 
 /// What a flume or column run adds to its outputs.
@@ -244,7 +244,22 @@ fn announce(sim: &Simulation, contact: &ContactTime) {
     );
 }
 
-impl Context<'_> {
+impl<'a> Context<'a> {
+    /// The context of a run, its watch on the host started when it is profiled.
+    fn new(scenario: &'a Scenario, source: &'a str, options: &'a RunOptions) -> Self {
+        let host = options.profile.then(|| {
+            let mut watch = HostWatch::start();
+            watch.mark();
+            watch
+        });
+        Self {
+            scenario,
+            source,
+            options,
+            host,
+        }
+    }
+
     /// The provenance of the run.
     fn provenance(&self) -> Provenance {
         Provenance::new(self.scenario, self.source, &self.options.overrides)
@@ -305,6 +320,9 @@ impl Context<'_> {
         let (scenario, options) = (self.scenario, self.options);
         if options.profile {
             eprint!("stage times:\n{}", sim.times);
+        }
+        if let Some(host) = &self.host {
+            eprintln!("{}", host.stop());
         }
         let bodies = sim.scenario_bodies().into_owned();
         let by_side = flume
