@@ -33,6 +33,10 @@ pub struct HostState {
     /// Time of one dependent random read in a buffer of [`PROBE_BYTES`], before the
     /// benchmark's run and after its timed steps, ns.
     pub read_latency_ns: [f64; 2],
+    /// The same read timed once a minute during a run's steps, ns (`slitflow run
+    /// --profile`, and each progress line of a run that logs them; none for a benchmark).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub read_latency_minutes_ns: Vec<f64>,
     /// CPU time the hypervisor took from this machine over the timed steps (steal), as a
     /// fraction of all its CPUs' time; `None` without `/proc/stat`.
     pub steal_fraction: Option<f64>,
@@ -54,6 +58,14 @@ impl std::fmt::Display for HostState {
             if self.cpus == 1 { "" } else { "s" },
             PROBE_BYTES >> 20,
         )?;
+        if let Some((low, middle, high)) = spread(&self.read_latency_minutes_ns) {
+            write!(
+                f,
+                "; once a minute during them: median {middle:.1} ns, from {low:.1} to \
+                 {high:.1} ns ({} probes)",
+                self.read_latency_minutes_ns.len()
+            )?;
+        }
         match self.steal_fraction.zip(self.others_fraction) {
             Some((steal, others)) => write!(
                 f,
@@ -83,7 +95,7 @@ impl HostWatch {
     /// Probes the read latency.
     pub fn start() -> Self {
         Self {
-            latency_before: read_latency(PROBE_BYTES, PROBE_READS),
+            latency_before: probe(),
             times: None,
         }
     }
@@ -107,11 +119,41 @@ impl HostWatch {
         HostState {
             cpu_model: cpu_model(),
             cpus: std::thread::available_parallelism().map_or(1, |n| n.get()),
-            read_latency_ns: [self.latency_before, read_latency(PROBE_BYTES, PROBE_READS)],
+            read_latency_ns: [self.latency_before, probe()],
+            read_latency_minutes_ns: Vec::new(),
             steal_fraction: fractions.map(|f| f.0),
             others_fraction: fractions.map(|f| f.1),
         }
     }
+}
+
+impl HostState {
+    /// The state with the read latencies `minutes` (ns) probed once a minute during the steps.
+    pub fn with_minutes(self, minutes: &[f64]) -> Self {
+        Self {
+            read_latency_minutes_ns: minutes.to_vec(),
+            ..self
+        }
+    }
+}
+
+/// The smallest, the median and the largest of `values`; `None` when there is none.
+fn spread(values: &[f64]) -> Option<(f64, f64, f64)> {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let (first, last) = (*v.first()?, *v.last()?);
+    let half = v.len() / 2;
+    let median = if v.len() % 2 == 1 {
+        v[half]
+    } else {
+        0.5 * (v[half - 1] + v[half])
+    };
+    Some((first, median, last))
+}
+
+/// The time of one dependent random read in [`PROBE_BYTES`] ([`read_latency`]), ns.
+pub fn probe() -> f64 {
+    read_latency(PROBE_BYTES, PROBE_READS)
 }
 
 /// Time of one read whose place is the value read before, `reads` of them through a buffer
@@ -209,6 +251,33 @@ mod tests {
         let stat = "4242 (a (b) c) S 1 4242 4242 0 -1 4194560 100 0 0 0 731 42 0 0 20 0 3";
         assert_eq!(own_ticks(stat), Some(731 + 42));
         assert_eq!(own_ticks("4242 (short) S 1 2"), None);
+    }
+
+    #[test]
+    fn the_spread_of_the_minutes_probes_has_the_median_of_odd_and_even_counts() {
+        assert_eq!(spread(&[]), None);
+        assert_eq!(spread(&[30.0, 10.0, 20.0]), Some((10.0, 20.0, 30.0)));
+        assert_eq!(spread(&[40.0, 10.0, 30.0, 20.0]), Some((10.0, 25.0, 40.0)));
+    }
+
+    #[test]
+    fn the_line_gives_the_minutes_probes_only_when_there_are_some() {
+        let state = HostState {
+            cpu_model: Some("a CPU".into()),
+            cpus: 2,
+            read_latency_ns: [14.0, 15.0],
+            read_latency_minutes_ns: Vec::new(),
+            steal_fraction: Some(0.001),
+            others_fraction: Some(0.0),
+        };
+        assert!(!state.to_string().contains("once a minute"), "{state}");
+        let state = state.with_minutes(&[16.0, 120.0, 14.5]);
+        assert!(
+            state.to_string().contains(
+                "once a minute during them: median 16.0 ns, from 14.5 to 120.0 ns (3 probes)"
+            ),
+            "{state}"
+        );
     }
 
     #[test]

@@ -160,6 +160,8 @@ pub fn settle(
                 steps: (a.settle.max_time / dt).round() as u64,
                 every: ((scenario.output.interval / dt).round() as u64).max(1),
                 progress: options.progress,
+                watch_host: false,
+                line_every: time_loop::LINE_EVERY,
                 rest: Some(Rest {
                     detector: resumed
                         .and_then(|c| c.rest.clone())

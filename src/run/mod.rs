@@ -224,6 +224,8 @@ fn plan<'a>(scenario: &Scenario, options: &'a RunOptions) -> Plan<'a> {
         steps: (scenario.simulation.duration / dt).round() as u64,
         every: ((scenario.output.interval / dt).round() as u64).max(1),
         progress: options.progress,
+        watch_host: options.profile,
+        line_every: time_loop::LINE_EVERY,
         rest: None,
         monitor: None,
         recorder: None,
@@ -322,7 +324,7 @@ impl<'a> Context<'a> {
             eprint!("stage times:\n{}", sim.times);
         }
         if let Some(host) = &self.host {
-            eprintln!("{}", host.stop());
+            eprintln!("{}", host.stop().with_minutes(&end.read_latencies));
         }
         let bodies = sim.scenario_bodies().into_owned();
         let by_side = flume

@@ -10,6 +10,7 @@
 //! Between two steps, when one is due or a signal has come, the recording is flushed and a
 //! checkpoint written ([`crate::checkpoint`]); after a signal the loop then stops.
 
+use crate::bench::host::{probe, PROBE_BYTES};
 use crate::checkpoint::Writer;
 use crate::energy::EnergySample;
 use crate::error::Error;
@@ -37,6 +38,11 @@ pub struct Plan<'a> {
     pub every: u64,
     /// How to show progress.
     pub progress: Progress,
+    /// Probe the host's read latency with each progress line, and as often even without
+    /// them ([`crate::bench::host::probe`]; `slitflow run --profile`).
+    pub watch_host: bool,
+    /// Wall-clock time between two progress lines and probes ([`LINE_EVERY`]).
+    pub line_every: Duration,
     /// Stop early at rest.
     pub rest: Option<Rest<'a>>,
     /// The flume's measure stage and the steps between two calls.
@@ -130,8 +136,8 @@ pub enum Progress {
     Lines,
 }
 
-/// Seconds between two progress lines.
-const LINE_EVERY: f64 = 60.0;
+/// Time between two progress lines, and between two probes of the host: a minute.
+pub const LINE_EVERY: Duration = Duration::from_secs(60);
 
 /// How the loop ended.
 pub struct LoopEnd {
@@ -146,6 +152,9 @@ pub struct LoopEnd {
     /// Steps the loop took (those of this process: a resumed run counts from its
     /// checkpoint).
     pub steps_taken: u64,
+    /// The host's read latency, probed with each progress line or, as often, when the plan
+    /// watches the host, ns.
+    pub read_latencies: Vec<f64>,
 }
 
 /// Steps `sim` from its current step to `plan.steps` by `plan`.
@@ -155,7 +164,9 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
     let first = sim.step;
     let mut bar: Option<ProgressBar> = None;
     let mut last_line = 0.0;
+    let line_every = plan.line_every.as_secs_f64();
     let (mut failure, mut at_rest) = (None, false);
+    let mut read_latencies = Vec::new();
     for n in first..plan.steps {
         if n > first {
             if let Err(e) = plan.checkpoint(sim, n, &series) {
@@ -179,23 +190,25 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
             break;
         }
         if n % 200 == 0 {
-            match plan.progress {
-                Progress::Quiet => {}
-                Progress::Bar => {
-                    update_progress(&mut bar, start, (first, n), plan.steps, sim.time())
-                }
-                Progress::Lines => {
-                    let elapsed = start.elapsed().as_secs_f64();
-                    if elapsed - last_line >= LINE_EVERY {
-                        last_line = elapsed;
-                        let rate = (n - first) as f64 / elapsed.max(1e-9);
-                        eprintln!(
-                            "slitflow: step {n}/{}, t = {:.4} s, {rate:.0} steps/s, at most {:.0} s to go",
-                            plan.steps,
-                            sim.time(),
-                            (plan.steps - n) as f64 / rate.max(1e-9)
-                        );
-                    }
+            if plan.progress == Progress::Bar {
+                update_progress(&mut bar, start, (first, n), plan.steps, sim.time());
+            }
+            let elapsed = start.elapsed().as_secs_f64();
+            let lines = plan.progress == Progress::Lines;
+            if (lines || plan.watch_host) && elapsed - last_line >= line_every {
+                last_line = elapsed;
+                let latency = probe();
+                read_latencies.push(latency);
+                if lines {
+                    let rate = (n - first) as f64 / elapsed.max(1e-9);
+                    eprintln!(
+                        "slitflow: step {n}/{}, t = {:.4} s, {rate:.0} steps/s, at most {:.0} s \
+                         to go; a random read in {} MiB took {latency:.1} ns",
+                        plan.steps,
+                        sim.time(),
+                        (plan.steps - n) as f64 / rate.max(1e-9),
+                        PROBE_BYTES >> 20,
+                    );
                 }
             }
         }
@@ -214,6 +227,7 @@ pub fn run(sim: &mut Simulation, mut plan: Plan) -> LoopEnd {
         at_rest,
         wall_time: start.elapsed().as_secs_f64(),
         steps_taken: sim.step - first,
+        read_latencies,
     }
 }
 
@@ -236,5 +250,48 @@ fn update_progress(
         b.set_position(n);
         let rate = (n - first) as f64 / start.elapsed().as_secs_f64().max(1e-9);
         b.set_message(format!("t = {t:.4} s  {rate:.0} steps/s"));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{parse_str, COLUMN_COLLAPSE};
+
+    /// The read latencies a quiet run of 1,000 steps of the default column probed, watching
+    /// the host or not, a probe due whenever the loop looks (every 200 steps).
+    fn probes(watch_host: bool) -> Vec<f64> {
+        let s = parse_str(COLUMN_COLLAPSE, "<test>").unwrap();
+        let mut sim = Simulation::new(&s);
+        let plan = Plan {
+            steps: 1000,
+            every: 100,
+            progress: Progress::Quiet,
+            watch_host,
+            line_every: Duration::ZERO,
+            rest: None,
+            monitor: None,
+            recorder: None,
+            checkpoint: None,
+            stop: None,
+            series: TimeSeries::default(),
+        };
+        let end = run(&mut sim, plan);
+        assert!(end.failure.is_none() && end.steps_taken == 1000);
+        end.read_latencies
+    }
+
+    #[test]
+    fn a_watched_run_probes_the_host_as_often_as_it_would_print_a_line() {
+        let watched = probes(true);
+        assert_eq!(watched.len(), 5, "{watched:?}");
+        assert!(
+            watched.iter().all(|&ns| ns > 0.0 && ns.is_finite()),
+            "{watched:?}"
+        );
+        assert!(
+            probes(false).is_empty(),
+            "a quiet run that is not watched probes"
+        );
     }
 }
