@@ -432,8 +432,11 @@ fn quick_flume_statistics_agree_between_engines() {
     }
 }
 
+/// The grid (the custom core's search) and parry's tree (the Rapier engine's) propose the
+/// same candidates in a running flume, and the grid, searched on all threads, the same pairs
+/// in the same order on one thread and on two.
 #[test]
-fn both_searches_find_the_same_candidates_in_a_running_flume() {
+fn both_searches_find_the_same_candidates_in_a_running_flume_on_any_thread_count() {
     let s = quick(&[]);
     let tank = slitflow::assembly::SettledTank::read(tank(), &s).unwrap();
     let l = run::layout(&s, Some(&tank)).unwrap();
@@ -448,20 +451,30 @@ fn both_searches_find_the_same_candidates_in_a_running_flume() {
         c.wall_pairs.sort_unstable();
         c
     };
+    let scope = slitflow::detection::Scope::All;
     let bvh = sorted(slitflow::detection::BvhSearch::default().find(
         &sim.spheres,
         &sim.walls,
         &present,
         skin,
-        slitflow::detection::Scope::All,
+        scope,
     ));
-    let grid = sorted(slitflow::detection::GridSearch::default().find(
-        &sim.spheres,
-        &sim.walls,
-        &present,
-        skin,
-        slitflow::detection::Scope::All,
-    ));
+    let grid_on = |threads| {
+        slitflow::parallel::with_threads(threads, || {
+            slitflow::detection::GridSearch::default().find(
+                &sim.spheres,
+                &sim.walls,
+                &present,
+                skin,
+                scope,
+            )
+        })
+        .unwrap()
+    };
+    let (one, two) = (grid_on(1), grid_on(2));
+    assert_eq!(one.sphere_pairs, two.sphere_pairs, "grid, 1 and 2 threads");
+    assert_eq!(one.wall_pairs, two.wall_pairs, "grid, 1 and 2 threads");
+    let grid = sorted(two);
     assert!(
         bvh.wall_pairs.len() > 300,
         "{} sphere-wall candidates",

@@ -1,11 +1,15 @@
 //! Candidate search with slitflow's own uniform grid of cells (the custom core engine): no
 //! parry, no Rapier. Spheres are sorted by cell; each sphere searched looks at its own and
 //! the 26 neighbouring cells. Bounded walls are entered in every cell their bounds reach.
+//! The spheres are searched on all threads, their pairs kept in sphere order (the lists
+//! sort them anyway), so the candidates are the same on any number of threads.
 
 use super::{near_pair, near_wall, plane_pairs, Candidates, Scope};
 use crate::body::SphereSet;
 use crate::geometry::Wall;
 use crate::math::Vec3;
+use foldhash::fast::FixedState;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// Cells per axis are packed in 21 bits; coordinates are clamped to this range (a sphere so
@@ -37,32 +41,33 @@ impl GridSearch {
         let cell =
             |x: &Vec3| x.map(|c| ((c / h).floor() as i64).clamp(-HALF_RANGE, HALF_RANGE - 1));
         self.cells.clear();
-        self.cells.extend(
-            spheres
-                .position
-                .iter()
+        self.cells.par_extend(
+            (spheres.position.par_iter())
                 .enumerate()
                 .map(|(s, x)| (key(&cell(x)), s as u32)),
         );
-        self.cells.sort_unstable();
-        let sphere_runs = runs(&self.cells);
+        self.cells.par_sort_unstable();
+        let sphere_runs = &runs(&self.cells);
 
         let mut out = Candidates::default();
-        let searched = || (spheres.position.iter().enumerate()).filter(|(s, _)| scope.searches(*s));
-        for (s, x) in searched() {
-            let c = cell(x);
-            for d in neighbourhood() {
-                let Some(&(start, end)) = sphere_runs.get(&key(&(c + d))) else {
-                    continue;
-                };
-                for &(_, t) in &self.cells[start..end] {
-                    let t = t as usize;
-                    if scope.lists(s, t) && near_pair(spheres, s, t, skin + scope.slack(t)) {
-                        out.sphere_pairs.push((s.min(t) as u32, s.max(t) as u32));
-                    }
-                }
-            }
-        }
+        let searched = || {
+            (spheres.position.par_iter())
+                .enumerate()
+                .filter(|(s, _)| scope.searches(*s))
+        };
+        let cells = &self.cells;
+        out.sphere_pairs
+            .par_extend(searched().flat_map_iter(|(s, x)| {
+                let c = cell(x);
+                neighbourhood()
+                    .filter_map(move |d| sphere_runs.get(&key(&(c + d))))
+                    .flat_map(|&(start, end)| &cells[start..end])
+                    .map(|&(_, t)| t as usize)
+                    .filter(move |&t| {
+                        scope.lists(s, t) && near_pair(spheres, s, t, skin + scope.slack(t))
+                    })
+                    .map(move |t| (s.min(t) as u32, s.max(t) as u32))
+            }));
 
         plane_pairs(spheres, walls, (present, scope), skin, &mut out.wall_pairs);
         self.wall_cells.clear();
@@ -90,19 +95,17 @@ impl GridSearch {
                 }
             }
         }
-        self.wall_cells.sort_unstable();
+        self.wall_cells.par_sort_unstable();
         if !self.wall_cells.is_empty() {
-            let wall_runs = runs(&self.wall_cells);
-            for (s, x) in searched() {
-                let Some(&(start, end)) = wall_runs.get(&key(&cell(x))) else {
-                    continue;
-                };
-                for &(_, w) in &self.wall_cells[start..end] {
-                    if near_wall(spheres, s, &walls[w as usize], skin) {
-                        out.wall_pairs.push((s as u32, w));
-                    }
-                }
-            }
+            let (wall_cells, wall_runs) = (&self.wall_cells, runs(&self.wall_cells));
+            out.wall_pairs
+                .par_extend(searched().flat_map_iter(|(s, x)| {
+                    let run = wall_runs.get(&key(&cell(x)));
+                    run.into_iter()
+                        .flat_map(|&(start, end)| &wall_cells[start..end])
+                        .filter(move |&&(_, w)| near_wall(spheres, s, &walls[w as usize], skin))
+                        .map(move |&(_, w)| (s as u32, w))
+                }));
         }
         out
     }
@@ -113,9 +116,10 @@ fn neighbourhood() -> impl Iterator<Item = nalgebra::Vector3<i64>> {
     (0..27).map(|n| nalgebra::Vector3::new(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1))
 }
 
-/// Where each cell's entries lie in `sorted` (start, end), by cell key.
-fn runs(sorted: &[(u64, u32)]) -> HashMap<u64, (usize, usize)> {
-    let mut runs = HashMap::with_capacity(sorted.len());
+/// Where each cell's entries lie in `sorted` (start, end), by cell key (foldhash: a search
+/// looks up 27 cells a sphere, and std's SipHash took about a quarter of it).
+fn runs(sorted: &[(u64, u32)]) -> HashMap<u64, (usize, usize), FixedState> {
+    let mut runs = HashMap::with_capacity_and_hasher(sorted.len(), FixedState::default());
     let mut start = 0;
     for (i, e) in sorted.iter().enumerate() {
         if i + 1 == sorted.len() || sorted[i + 1].0 != e.0 {
