@@ -10,6 +10,8 @@ mod grid;
 mod movers;
 mod moves;
 mod skin;
+mod sphere_cells;
+mod wall_cells;
 
 pub use bvh::BvhSearch;
 pub use grid::GridSearch;
@@ -51,8 +53,8 @@ impl Candidates {
 pub enum Search {
     /// parry's BVH (boxed: it keeps its tree between rebuilds).
     Bvh(Box<BvhSearch>),
-    /// slitflow's cell grid.
-    Grid(GridSearch),
+    /// slitflow's cell grid (boxed: it keeps its walls' cells between rebuilds).
+    Grid(Box<GridSearch>),
 }
 
 /// Verlet-list detection: when to rebuild, and the search that rebuilds.

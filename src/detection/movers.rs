@@ -121,7 +121,7 @@ impl Scope<'_> {
 mod tests {
     use super::*;
     use crate::body::SphereSet;
-    use crate::detection::{Detector, GridSearch, Search, SkinTracker, Staleness};
+    use crate::detection::{Detector, Search, SkinTracker, Staleness};
 
     const SKIN: f64 = 0.004;
 
@@ -133,10 +133,7 @@ mod tests {
     #[test]
     fn a_mover_lists_a_sphere_out_to_the_skin_plus_its_slack() {
         let r = 0.01;
-        for search in [
-            Search::Bvh(Box::default()),
-            Search::Grid(GridSearch::default()),
-        ] {
+        for search in [Search::Bvh(Box::default()), Search::Grid(Box::default())] {
             let mut spheres = SphereSet::default();
             for b in 0..16 {
                 spheres.push(b, Vec3::zeros(), r, 0);

@@ -16,7 +16,7 @@ use crate::body::{BodySet, BodyTemplate, SphereSet};
 use crate::contact::balance::Balance;
 use crate::contact::partition::Partition;
 use crate::contact::ContactList;
-use crate::detection::{Detector, GridSearch, Search, SkinTracker};
+use crate::detection::{Detector, Search, SkinTracker};
 use crate::energy::{EnergyLedger, StepEnergy};
 use crate::engine::core;
 use crate::engine::rapier::RapierModel;
@@ -133,7 +133,7 @@ impl Simulation {
             EngineKind::Core => (
                 None,
                 core::flat_state(&templates),
-                Search::Grid(GridSearch::default()),
+                Search::Grid(Box::default()),
             ),
         };
         if !scenario.simulation.sphere_orientation {
