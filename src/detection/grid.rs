@@ -3,9 +3,8 @@
 //! as wide as the widest reach of a pair ([`SphereCells`]); each sphere searched looks at the
 //! cells its reach overlaps. Bounded walls are entered in every cell, as wide as the largest
 //! sphere diameter plus the skin, their bounds reach ([`WallCells`], kept while the walls
-//! stay). The spheres are searched on all threads,
-//! their pairs kept in sphere order (the lists sort them anyway), so the candidates are the
-//! same on any number of threads.
+//! stay). The spheres are searched on all threads, their pairs kept in sphere order (the
+//! lists sort them anyway), so the candidates are the same on any number of threads.
 
 use super::sphere_cells::SphereCells;
 use super::wall_cells::WallCells;
